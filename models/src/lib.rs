@@ -17,6 +17,7 @@ pub mod plant;
 pub mod power_fit;
 pub mod powertrain;
 pub mod prediction;
+pub mod recorded;
 pub mod scenario;
 pub mod strategy;
 pub mod table;
