@@ -1,5 +1,5 @@
 //! Measurement, not a check: `cargo run --release -p ecoshift-strategies --example
-//! nmpc_timing [all|nmpc|enum|miqp]` (env `DUR` = seconds of the run). Per-cycle
+//! nmpc_timing [all|nmpc|nmpc-osqp|enum|miqp]` (env `DUR` = seconds of the run). Per-cycle
 //! `plan()` wall time (p50/p95), iterations and statuses of `nmpc`,
 //! `relaxed-nmpc`, `enum` and `miqp` in the mpc testbed's closed loop behind
 //! the recorded lead of `paper-sumo/run-01`. Speed is judged by criterion
@@ -84,6 +84,11 @@ fn main() {
             RelaxedNmpc::new(Default::default()),
             dur,
         );
+    }
+    if want("nmpc-osqp") {
+        let mut s = ecoshift_strategies::nmpc::NmpcSettings::default();
+        s.sqp.qp_backend = ecoshift_strategies::qp::QpBackendKind::Osqp;
+        run("nmpc single-speed (osqp)", &ss, Nmpc::new(s), dur);
     }
     if want("enum") {
         run("enum single-speed", &ss, Enum::default(), dur);

@@ -19,8 +19,9 @@
 //! pool (the harness times `plan` single-threaded, hence the default 1), each
 //! worker with its own backend, sharing the incumbent for pruning.
 
-use crate::bnb::{self, BnbStatus, ClarabelBackend, RelaxStatus, RelaxationBackend};
+use crate::bnb::{self, BnbStatus, RelaxStatus, RelaxationBackend};
 use crate::mpc::solution::{base_stats, diagnostics, fallback_plan, plan_from};
+use crate::mpc::solve::relaxation_backend;
 use crate::mpc::solve::PreviousPlan;
 use crate::mpc::{build, BuildError, EtaPlacement, MpcProblem, MpcSettings};
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
@@ -122,7 +123,7 @@ pub fn solve_schedules(
 ) -> Vec<ScheduleResult> {
     let start = Instant::now();
     let incumbent = Mutex::new(f64::INFINITY);
-    let run = |backend: &mut ClarabelBackend, i: usize| -> ScheduleResult {
+    let run = |backend: &mut dyn RelaxationBackend, i: usize| -> ScheduleResult {
         let mut p = mp.problem.clone();
         for (j, lb, ub) in mp.layout.gear_restriction(&scheds[i]) {
             p.vars[j].lb = lb;
@@ -182,16 +183,16 @@ pub fn solve_schedules(
             (0..scheds.len())
                 .into_par_iter()
                 .map_init(
-                    || ClarabelBackend::new(&mp.problem, s.mpc.clarabel).ok(),
+                    || relaxation_backend(&mp.problem, &s.mpc).ok(),
                     |b, i| match b {
-                        Some(b) => run(b, i),
+                        Some(b) => run(b.as_mut(), i),
                         None => fail(i),
                     },
                 )
                 .collect()
         }),
-        None => match ClarabelBackend::new(&mp.problem, s.mpc.clarabel) {
-            Ok(mut b) => (0..scheds.len()).map(|i| run(&mut b, i)).collect(),
+        None => match relaxation_backend(&mp.problem, &s.mpc) {
+            Ok(mut b) => (0..scheds.len()).map(|i| run(b.as_mut(), i)).collect(),
             Err(_) => (0..scheds.len()).map(fail).collect(),
         },
     }

@@ -4,6 +4,7 @@
 //!
 //! * [`milp`]: the sparse mixed-integer problem representation (bounds,
 //!   integrality, linear rows, convex quadratic objective, SOS1/SOS2 sets).
+//! * [`qp`]: convex QP backends (Clarabel, OSQP) behind one trait, safe dual bounds.
 //! * [`bnb`]: branch-and-bound over QP relaxations (Clarabel backend).
 //! * [`mpc`]: the paper's MPC problem builder and its settings and formulations.
 //! * [`miqp`]: the `miqp` strategy (the paper's MIQP solved exactly).
@@ -22,3 +23,4 @@ pub mod milp;
 pub mod miqp;
 pub mod mpc;
 pub mod nmpc;
+pub mod qp;

@@ -1,9 +1,11 @@
 //! Branch-and-bound on small problems whose optimum is known by enumeration.
 
+use ecoshift_strategies::bnb::QpRelaxation;
 use ecoshift_strategies::bnb::{
     self, BnbSettings, BnbStatus, ClarabelBackend, ClarabelOptions, RelaxStatus, RelaxationBackend,
 };
 use ecoshift_strategies::milp::{Problem, SosKind, SosSet, VarKind};
+use ecoshift_strategies::qp::{QpBackendKind, QpOptions, TolerancePreset};
 use proptest::prelude::*;
 
 /// Every way to satisfy every set (SOS1: one member; SOS2: one adjacent pair),
@@ -179,18 +181,56 @@ proptest! {
         let p = random_problem(&seed, n_sets);
         let brute = enumerate(&p);
         let mut be = ClarabelBackend::new(&p, ClarabelOptions::default()).unwrap();
-        let s = BnbSettings { rel_gap: 1e-7, optimal_gap: 1e-6, ..Default::default() };
-        let out = bnb::solve(&p, &mut be, &s, &[]);
-        match brute {
-            None => prop_assert_eq!(out.status, BnbStatus::Infeasible),
-            Some(b) => {
-                prop_assert!(matches!(out.status, BnbStatus::Optimal | BnbStatus::GapReached), "status {:?}", out.status);
-                let f = out.objective.unwrap();
-                prop_assert!((f - b).abs() <= 1e-5 * b.abs().max(1.0), "bnb {} vs enumeration {}", f, b);
-                let x = out.x.unwrap();
-                prop_assert!(p.is_integral(&x, 1e-5, 1e-5));
-                prop_assert!(out.bound <= b + 1e-5 * b.abs().max(1.0), "bound {} above the optimum {}", out.bound, b);
-            }
+        check_against_enumeration(&p, brute, &mut be)?;
+    }
+
+    /// The same with OSQP relaxations: its inexact points, made into valid bounds
+    /// by `qp::bound`, must not prune the optimum either.
+    #[test]
+    fn pruning_never_discards_the_optimum_with_osqp(seed in proptest::collection::vec(0.0f64..1.0, 16), n_sets in 1usize..4) {
+        let p = random_problem(&seed, n_sets);
+        let brute = enumerate(&p);
+        let opts = QpOptions { preset: TolerancePreset::High, ..QpOptions::default() };
+        let mut be = QpRelaxation::new(&p, QpBackendKind::Osqp, &opts).unwrap();
+        check_against_enumeration(&p, brute, &mut be)?;
+    }
+}
+
+fn check_against_enumeration(
+    p: &Problem,
+    brute: Option<f64>,
+    be: &mut dyn RelaxationBackend,
+) -> Result<(), TestCaseError> {
+    let s = BnbSettings {
+        rel_gap: 1e-7,
+        optimal_gap: 1e-6,
+        ..Default::default()
+    };
+    let out = bnb::solve(p, be, &s, &[]);
+    match brute {
+        None => prop_assert_eq!(out.status, BnbStatus::Infeasible),
+        Some(b) => {
+            prop_assert!(
+                matches!(out.status, BnbStatus::Optimal | BnbStatus::GapReached),
+                "status {:?}",
+                out.status
+            );
+            let f = out.objective.unwrap();
+            prop_assert!(
+                (f - b).abs() <= 1e-5 * b.abs().max(1.0),
+                "bnb {} vs enumeration {}",
+                f,
+                b
+            );
+            let x = out.x.unwrap();
+            prop_assert!(p.is_integral(&x, 1e-5, 1e-5));
+            prop_assert!(
+                out.bound <= b + 1e-5 * b.abs().max(1.0),
+                "bound {} above the optimum {}",
+                out.bound,
+                b
+            );
         }
     }
+    Ok(())
 }

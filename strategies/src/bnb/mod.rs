@@ -2,15 +2,19 @@
 //!
 //! * [`relax`]: the relaxation backend trait and the Clarabel backend (built once,
 //!   bounds updated per node).
+//! * [`relax_qp`]: the same over any [`crate::qp`] backend (OSQP), with safe
+//!   dual bounds.
 //! * [`branch`]: which set or variable to branch on, and how to split it.
 //! * [`tree`]: the search (depth-first until the first incumbent, then best
 //!   bound), diving heuristics for incumbents, pruning, gap and time limits.
 
 pub mod branch;
 pub mod relax;
+pub mod relax_qp;
 pub mod tree;
 
 pub use relax::{ClarabelBackend, ClarabelOptions, RelaxResult, RelaxStatus, RelaxationBackend};
+pub use relax_qp::QpRelaxation;
 pub use tree::solve;
 
 use serde::{Deserialize, Serialize};

@@ -7,6 +7,7 @@
 //! costs `w_max`/`w_min`). The paper publishes none of these values.
 
 use crate::bnb::{BnbSettings, ClarabelOptions};
+use crate::qp::{QpBackendKind, QpOptions};
 use serde::{Deserialize, Serialize};
 
 /// How the gear disjunction (w = r_g v, T r_g = F_r, max regen) is written.
@@ -179,6 +180,12 @@ pub struct MpcSettings {
     /// harness's `PlanInput::time_limit_s`).
     pub bnb: BnbSettings,
     pub clarabel: ClarabelOptions,
+    /// Which QP solver solves the relaxations: `clarabel` (default; its options
+    /// are `clarabel`) or `osqp` (options in `qp`; bounds made safe by
+    /// `qp::bound`).
+    pub relaxation_backend: QpBackendKind,
+    /// Options of a non-Clarabel relaxation backend (tolerance preset, iterations).
+    pub qp: QpOptions,
     /// Start a dive from the previous plan's gear schedule shifted by `shift_s`.
     pub warm_start: bool,
     /// Start a dive from every constant-gear schedule.
@@ -208,6 +215,8 @@ impl Default for MpcSettings {
             formulation: Formulation::default(),
             bnb: BnbSettings::default(),
             clarabel: ClarabelOptions::default(),
+            relaxation_backend: QpBackendKind::Clarabel,
+            qp: QpOptions::default(),
             warm_start: true,
             fixed_gear_starts: true,
             shift_s: 1.0,
@@ -294,5 +303,6 @@ macro_rules! setters {
 setters!(horizon_s: f64, dt_s: f64, w0: f64, w1: f64, w2: f64, w_max: f64, w_min: f64,
     w_terminal_speed: f64, beta: f64, d_min_m: f64, d_max_m: f64, d_max_headway_s: f64,
     h_min_s: f64, n_breakpoints: usize, slack_cap_m: Option<f64>, formulation: Formulation,
-    bnb: BnbSettings, clarabel: ClarabelOptions, warm_start: bool, fixed_gear_starts: bool,
+    bnb: BnbSettings, clarabel: ClarabelOptions, relaxation_backend: QpBackendKind,
+    qp: QpOptions, warm_start: bool, fixed_gear_starts: bool,
     shift_s: f64);

@@ -6,6 +6,7 @@ use super::builder::MpcProblem;
 use super::settings::{EtaPlacement, MpcSettings};
 use super::solution::{base_stats, diagnostics, plan_from, Diagnostics};
 use crate::bnb::{self, BnbOutcome, BnbStatus, ClarabelBackend, Restriction};
+use crate::qp::QpBackendKind;
 use ecoshift_models::strategy::Plan;
 use ecoshift_models::Vehicle;
 
@@ -96,11 +97,11 @@ pub fn solve_cycle(
     if !(time_limit_s > 0.0) {
         return empty(BnbStatus::TimeLimit, None);
     }
-    let mut backend = match ClarabelBackend::new(&mp.problem, s.clarabel) {
+    let mut backend = match relaxation_backend(&mp.problem, s) {
         Ok(b) => b,
         Err(e) => return empty(BnbStatus::NumericalFailure, Some(e)),
     };
-    let out = bnb::solve(&mp.problem, &mut backend, &bs, starts);
+    let out = bnb::solve(&mp.problem, backend.as_mut(), &bs, starts);
     let cfg = &veh.config;
     let pf = veh.power_fit;
     let (plan, diag) = match &out.x {
@@ -134,4 +135,15 @@ pub fn solve_cycle(
         diagnostics: diag,
         setup_error: None,
     }
+}
+
+/// The relaxation backend the settings name, set up for `p`.
+pub fn relaxation_backend(
+    p: &crate::milp::Problem,
+    s: &MpcSettings,
+) -> Result<Box<dyn bnb::RelaxationBackend>, String> {
+    Ok(match s.relaxation_backend {
+        QpBackendKind::Clarabel => Box::new(ClarabelBackend::new(p, s.clarabel)?),
+        kind => Box::new(bnb::QpRelaxation::new(p, kind, &s.qp)?),
+    })
 }

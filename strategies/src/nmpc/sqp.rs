@@ -1,5 +1,6 @@
 //! A sequential quadratic programming (SQP) method for smooth NLPs with a convex
-//! quadratic objective and nonlinear constraints, each QP solved by Clarabel.
+//! quadratic objective and nonlinear constraints, each QP solved by a [`crate::qp`]
+//! backend (Clarabel by default, or OSQP).
 //!
 //!   minimize ½ xᵀQx + cᵀx + c0   s.t.  lo ≤ c(x) ≤ hi,  lb ≤ x ≤ ub.
 //!
@@ -16,10 +17,7 @@
 //! stationarity makes those equal; ν are the bound multipliers). A cap of
 //! `max_iter` QPs ends with `MaxIter` and the best feasible iterate seen.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use crate::qp::{QpBackendKind, QpData, QpOptions, QpStatus};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -58,9 +56,11 @@ pub struct SqpSettings {
     pub armijo: f64,
     /// Smallest step length tried before the line search gives up.
     pub min_alpha: f64,
-    /// Clarabel tolerance (gap and feasibility) of each QP.
-    pub qp_tol: f64,
-    pub qp_max_iter: u32,
+    /// The QP backend of the step subproblems (`clarabel` or `osqp`).
+    pub qp_backend: QpBackendKind,
+    /// Its tolerance preset and iteration caps. OSQP is warm-started from the
+    /// previous step's multipliers.
+    pub qp: QpOptions,
     /// An iterate counts as feasible for the returned plan when its summed row
     /// violation (scaled rows: kW, kN, m) is at most this.
     pub accept_viol: f64,
@@ -78,8 +78,8 @@ impl Default for SqpSettings {
             regularization: 1e-6,
             armijo: 1e-4,
             min_alpha: 1e-3,
-            qp_tol: 1e-8,
-            qp_max_iter: 100,
+            qp_backend: QpBackendKind::Clarabel,
+            qp: QpOptions::default(),
             trace: false,
             accept_viol: 1e-3,
         }
@@ -157,6 +157,7 @@ pub fn solve<N: Nlp>(nlp: &mut N, x0: &[f64], s: &SqpSettings) -> SqpResult {
     let mut x: Vec<f64> = (0..n).map(|j| x0[j].max(lb[j]).min(ub[j])).collect();
     let mut y = vec![0.0; m];
     let mut rho = 1.0f64;
+    let mut warm_y: Option<Vec<f64>> = None;
     let (mut c, mut jac, mut hess) = (vec![0.0; m], vec![], vec![]);
     let mut best: Option<(Vec<f64>, f64)> = None;
     let mut res = SqpResult {
@@ -207,7 +208,21 @@ pub fn solve<N: Nlp>(nlp: &mut N, x0: &[f64], s: &SqpSettings) -> SqpResult {
         }
         let hm = convexify(n, w, s.regularization);
         let g = grad_obj(&q, &cl, &x);
-        let qp = match solve_qp(n, &hm, &g, &c, &lo, &hi, &jac, &x, &lb, &ub, &fixed, s) {
+        let qp = match solve_qp(
+            n,
+            &hm,
+            &g,
+            &c,
+            &lo,
+            &hi,
+            &jac,
+            &x,
+            &lb,
+            &ub,
+            &fixed,
+            s,
+            warm_y.as_deref(),
+        ) {
             Ok(qp) => qp,
             Err(st) => {
                 res.status = st;
@@ -218,6 +233,7 @@ pub fn solve<N: Nlp>(nlp: &mut N, x0: &[f64], s: &SqpSettings) -> SqpResult {
         res.iterations = it as u64 + 1;
         let p = qp.p;
         y = qp.y;
+        warm_y = Some(qp.y_all);
         let hp_norm = {
             let mut hp = vec![0.0; n];
             for (&(i, j), &v) in &hm {
@@ -291,10 +307,16 @@ pub fn solve<N: Nlp>(nlp: &mut N, x0: &[f64], s: &SqpSettings) -> SqpResult {
 
 struct QpStep {
     p: Vec<f64>,
+    /// Constraint multipliers in the SQP's convention (see [`solve_qp`]).
     y: Vec<f64>,
+    /// Every row's multiplier as the backend returned it (the next warm start).
+    y_all: Vec<f64>,
     iterations: u32,
 }
 
+/// The step QP in OSQP form: rows `lo − c ≤ J p ≤ hi − c`, then one box row per
+/// variable (`lb − x ≤ p ≤ ub − x`; `p_j = 0` for fixed variables). Multipliers
+/// come back in OSQP's sign convention, the SQP's `y` is their negative.
 #[allow(clippy::too_many_arguments)]
 fn solve_qp(
     n: usize,
@@ -309,107 +331,44 @@ fn solve_qp(
     ub: &[f64],
     fixed: &[bool],
     s: &SqpSettings,
+    warm_y: Option<&[f64]>,
 ) -> Result<QpStep, SqpStatus> {
     let m = c.len();
-    let mut rows: Vec<Vec<(usize, f64)>> = vec![vec![]; m];
-    for &(i, j, v) in jac {
-        rows[i].push((j, v));
-    }
-    let (mut ii, mut jj, mut vv, mut b) = (vec![], vec![], vec![], vec![]);
-    let mut r = 0usize;
-    // (row of A, constraint, sign): y_i = sign · z.
-    let mut dual_map: Vec<(usize, usize, f64)> = vec![];
-    let mut push = |coefs: &mut dyn Iterator<Item = (usize, f64)>,
-                    rhs: f64,
-                    r: &mut usize,
-                    b: &mut Vec<f64>| {
-        for (j, a) in coefs {
-            ii.push(*r);
-            jj.push(j);
-            vv.push(a);
-        }
-        b.push(rhs);
-        *r += 1;
+    let mut d = QpData {
+        n,
+        p: h.iter().map(|(&(i, j), &v)| (i, j, v)).collect(),
+        q: g.to_vec(),
+        a: jac.to_vec(),
+        l: (0..m).map(|i| lo[i] - c[i]).collect(),
+        u: (0..m).map(|i| hi[i] - c[i]).collect(),
     };
-    for i in (0..m).filter(|&i| lo[i] == hi[i]) {
-        dual_map.push((r, i, -1.0));
-        push(&mut rows[i].iter().copied(), lo[i] - c[i], &mut r, &mut b);
-    }
-    for j in (0..n).filter(|&j| fixed[j]) {
-        push(&mut std::iter::once((j, 1.0)), 0.0, &mut r, &mut b);
-    }
-    let n_eq = r;
-    for i in (0..m).filter(|&i| lo[i] != hi[i]) {
-        if hi[i].is_finite() {
-            dual_map.push((r, i, -1.0));
-            push(&mut rows[i].iter().copied(), hi[i] - c[i], &mut r, &mut b);
-        }
-        if lo[i].is_finite() {
-            dual_map.push((r, i, 1.0));
-            push(
-                &mut rows[i].iter().map(|&(j, a)| (j, -a)),
-                c[i] - lo[i],
-                &mut r,
-                &mut b,
-            );
+    for j in 0..n {
+        d.a.push((m + j, j, 1.0));
+        if fixed[j] {
+            d.l.push(0.0);
+            d.u.push(0.0);
+        } else {
+            d.l.push(lb[j] - x[j]);
+            d.u.push(ub[j] - x[j]);
         }
     }
-    for j in (0..n).filter(|&j| !fixed[j]) {
-        if ub[j].is_finite() {
-            push(&mut std::iter::once((j, 1.0)), ub[j] - x[j], &mut r, &mut b);
-        }
-        if lb[j].is_finite() {
-            push(
-                &mut std::iter::once((j, -1.0)),
-                x[j] - lb[j],
-                &mut r,
-                &mut b,
-            );
-        }
-    }
-    let a = CscMatrix::new_from_triplets(r, n, ii, jj, vv);
-    let (hi_, hj, hv): (Vec<_>, Vec<_>, Vec<_>) =
-        h.iter()
-            .fold((vec![], vec![], vec![]), |mut acc, (&(i, j), &v)| {
-                acc.0.push(i);
-                acc.1.push(j);
-                acc.2.push(v);
-                acc
-            });
-    let pm = CscMatrix::new_from_triplets(n, n, hi_, hj, hv);
-    let cones = [
-        SupportedConeT::ZeroConeT(n_eq),
-        SupportedConeT::NonnegativeConeT(r - n_eq),
-    ];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(s.qp_max_iter)
-        .tol_gap_abs(s.qp_tol)
-        .tol_gap_rel(s.qp_tol)
-        .tol_feas(s.qp_tol)
-        .build()
+    let mut qp = s
+        .qp_backend
+        .setup(&d, &s.qp)
         .map_err(|_| SqpStatus::QpFailed)?;
-    let mut solver =
-        DefaultSolver::new(&pm, g, &a, &b, &cones, settings).map_err(|_| SqpStatus::QpFailed)?;
-    solver.solve();
-    let sol = &solver.solution;
+    if let Some(y) = warm_y.filter(|y| y.len() == m + n) {
+        qp.warm_start(&vec![0.0; n], y);
+    }
+    let sol = qp.solve(f64::INFINITY);
     match sol.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-            return Err(SqpStatus::QpInfeasible)
-        }
+        QpStatus::Solved | QpStatus::Inaccurate => {}
+        QpStatus::Infeasible => return Err(SqpStatus::QpInfeasible),
         _ => return Err(SqpStatus::QpFailed),
     }
-    if sol.x.iter().any(|v| !v.is_finite()) {
-        return Err(SqpStatus::QpFailed);
-    }
-    let mut y = vec![0.0; m];
-    for &(row, i, sign) in &dual_map {
-        y[i] += sign * sol.z[row];
-    }
     Ok(QpStep {
-        p: sol.x.clone(),
-        y,
+        p: sol.x,
+        y: sol.y[..m].iter().map(|v| -v).collect(),
+        y_all: sol.y,
         iterations: sol.iterations,
     })
 }

@@ -1,0 +1,108 @@
+use ecoshift_strategies::qp::{QpBackendKind, QpData, QpOptions};
+fn main() {
+    if std::env::args().nth(1).as_deref() == Some("real") {
+        real::run();
+    }
+    let d = QpData {
+        n: 3,
+        p: vec![(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0)],
+        q: vec![-1.0, -2.0, 0.0],
+        a: vec![
+            (0, 0, 1.0),
+            (0, 1, 1.0),
+            (0, 2, 1.0),
+            (1, 0, 1.0),
+            (1, 1, -1.0),
+            (2, 0, 1.0),
+            (3, 1, 1.0),
+            (4, 2, 1.0),
+        ],
+        l: vec![5.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0],
+        u: vec![5.0, 0.2, 1.0, 1.0, 1.0],
+    };
+    let mut o = QpOptions::default();
+    o.max_iter_osqp = 200;
+    let mut b = QpBackendKind::Osqp.setup(&d, &o).unwrap();
+    let s = b.solve(f64::INFINITY);
+    println!("{:?} {} {:?} {:?}", s.status, s.iterations, s.x, s.y);
+}
+
+pub mod real {
+    use ecoshift_models::plant::EgoState;
+    use ecoshift_models::prediction::LeadPrediction;
+    use ecoshift_models::strategy::PlanInput;
+    use ecoshift_models::Vehicle;
+    use ecoshift_strategies::bnb::{ClarabelBackend, QpRelaxation, RelaxationBackend};
+    use ecoshift_strategies::mpc::{build, MpcSettings};
+    use ecoshift_strategies::qp::{QpBackendKind, QpOptions, TolerancePreset};
+    use std::time::Instant;
+    pub fn run() {
+        let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+        let veh = Vehicle::load(&root.join("vehicles/three-speed.toml")).unwrap();
+        let n = 50;
+        let lead = LeadPrediction {
+            t0_s: 3.0,
+            dt_s: 0.2,
+            pos_m: (0..=n).map(|k| 130.0 + 10.0 * 0.2 * k as f64).collect(),
+            speed_m_s: vec![10.0; n + 1],
+            sigma_pos_m: (0..=n).map(|k| 0.05 * k as f64).collect(),
+            source: "t".into(),
+        };
+        let input = PlanInput {
+            ego: EgoState {
+                time_s: 3.0,
+                pos_m: 100.0,
+                speed_m_s: 9.0,
+                accel_m_s2: 0.0,
+                soc: 0.7,
+                gear: 1,
+            },
+            lead: &lead,
+            vehicle: &veh,
+            signals: &[],
+            time_limit_s: 1.0,
+            oracle: None,
+        };
+        let mp = build(&input, &MpcSettings::default()).unwrap();
+        let p = &mp.problem;
+        println!("vars {} rows {}", p.n_vars(), p.rows.len());
+        let lb: Vec<f64> = p.vars.iter().map(|v| v.lb).collect();
+        let ub: Vec<f64> = p.vars.iter().map(|v| v.ub).collect();
+        let t = Instant::now();
+        let mut c = ClarabelBackend::new(p, Default::default()).unwrap();
+        let r = c.solve(&lb, &ub, f64::INFINITY);
+        println!(
+            "clarabel {:?} obj {} lb {} it {} {:.1} ms",
+            r.status,
+            r.objective,
+            r.lower_bound,
+            r.iterations,
+            t.elapsed().as_secs_f64() * 1e3
+        );
+        let t = Instant::now();
+        let r = c.solve(&lb, &ub, f64::INFINITY);
+        println!("clarabel again {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
+        let _ = r;
+        for preset in [
+            TolerancePreset::Low,
+            TolerancePreset::Default,
+            TolerancePreset::High,
+        ] {
+            for polish in [false, true] {
+                let o = QpOptions {
+                    preset,
+                    osqp_polish: polish,
+                    max_iter_osqp: 40000,
+                    ..QpOptions::default()
+                };
+                let t = Instant::now();
+                let mut q = QpRelaxation::new(p, QpBackendKind::Osqp, &o).unwrap();
+                let r = q.solve(&lb, &ub, f64::INFINITY);
+                let t1 = t.elapsed().as_secs_f64() * 1e3;
+                let t = Instant::now();
+                let r2 = q.solve(&lb, &ub, f64::INFINITY);
+                println!("osqp {preset:?} polish {polish}: {:?} obj {} lb {} it {} {:.1} ms | warm re-solve it {} {:.1} ms {}", r.status, r.objective, r.lower_bound, r.iterations, t1, r2.iterations, t.elapsed().as_secs_f64() * 1e3, r.detail);
+            }
+        }
+    }
+}

@@ -1,0 +1,252 @@
+//! Convex QP backends behind one trait, so every QP a strategy solves (SQP
+//! subproblems, branch-and-bound relaxations) can be solved by Clarabel or OSQP.
+//!
+//!   minimize ½ xᵀPx + qᵀx   s.t.  l ≤ Ax ≤ u
+//!
+//! (OSQP's form: a row with `l == u` is an equality, an infinite side is absent;
+//! variable bounds are rows of A.) A backend is set up once for a sparsity
+//! pattern; bounds and the linear cost can then be updated in place and the next
+//! solve warm-started (OSQP: from the previous primal-dual pair, or one given with
+//! [`QpBackend::warm_start`]; Clarabel, an interior-point method, has no warm
+//! start and ignores it — its symbolic factorization is reused instead).
+//!
+//! Multipliers follow OSQP's convention: `y_i > 0` when the upper side of row i is
+//! active, `< 0` for the lower side, so that `Px + q + Aᵀy = 0` at a solution.
+//!
+//! One [`TolerancePreset`] maps onto each backend's own settings:
+//!
+//! | preset    | Clarabel `tol_gap_abs/rel`, `tol_feas` | OSQP `eps_abs`, `eps_rel` (+ polish) |
+//! |-----------|----------------------------------------|---------------------------------------|
+//! | `low`     | 1e-6                                   | 1e-4                                  |
+//! | `default` | 1e-8                                   | 1e-6                                  |
+//! | `high`    | 1e-10                                  | 1e-8                                  |
+//!
+//! OSQP, a first-order method, needs ~100× looser tolerances than an
+//! interior-point method for comparable effort; `polish` (an active-set refinement)
+//! recovers high accuracy when it succeeds. [`bound`] turns any approximate
+//! primal-dual pair into a *valid* lower bound, which branch-and-bound needs.
+
+pub mod bound;
+mod clarabel;
+pub(crate) mod csc;
+mod osqp;
+mod osqp_shim;
+
+pub use self::clarabel::ClarabelQp;
+pub use self::osqp::OsqpQp;
+
+use serde::{Deserialize, Serialize};
+
+/// A convex QP in OSQP form. Triplets are `(row, col, value)`; `p` holds the
+/// upper triangle (i ≤ j) with full values (½xᵀPx convention); duplicates add up.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct QpData {
+    pub n: usize,
+    pub p: Vec<(usize, usize, f64)>,
+    pub q: Vec<f64>,
+    pub a: Vec<(usize, usize, f64)>,
+    pub l: Vec<f64>,
+    pub u: Vec<f64>,
+}
+
+impl QpData {
+    pub fn m(&self) -> usize {
+        self.l.len()
+    }
+    /// Shape and value checks: the only `Err` a backend returns.
+    pub fn validate(&self) -> Result<(), String> {
+        let m = self.m();
+        if self.q.len() != self.n || self.u.len() != m {
+            return Err(format!(
+                "qp: q has {} entries for {} variables, l {} and u {} rows",
+                self.q.len(),
+                self.n,
+                m,
+                self.u.len()
+            ));
+        }
+        if let Some(&(i, j, _)) = self
+            .p
+            .iter()
+            .find(|&&(i, j, v)| i > j || j >= self.n || !v.is_finite())
+        {
+            return Err(format!(
+                "qp: P entry ({i},{j}) is not finite upper-triangular in range"
+            ));
+        }
+        if let Some(&(i, j, _)) = self
+            .a
+            .iter()
+            .find(|&&(i, j, v)| i >= m || j >= self.n || !v.is_finite())
+        {
+            return Err(format!(
+                "qp: A entry ({i},{j}) is out of range or not finite"
+            ));
+        }
+        if let Some(i) = (0..m).find(|&i| {
+            !(self.l[i] <= self.u[i])
+                || self.l[i] == f64::INFINITY
+                || self.u[i] == f64::NEG_INFINITY
+        }) {
+            return Err(format!(
+                "qp: row {i} has bounds [{}, {}]",
+                self.l[i], self.u[i]
+            ));
+        }
+        if self.q.iter().any(|v| !v.is_finite()) {
+            return Err("qp: q has a non-finite entry".into());
+        }
+        Ok(())
+    }
+    /// ½xᵀPx + qᵀx.
+    pub fn objective(&self, x: &[f64]) -> f64 {
+        let lin: f64 = self.q.iter().zip(x).map(|(a, b)| a * b).sum();
+        let quad: f64 = self
+            .p
+            .iter()
+            .map(|&(i, j, v)| {
+                if i == j {
+                    0.5 * v * x[i] * x[i]
+                } else {
+                    v * x[i] * x[j]
+                }
+            })
+            .sum();
+        lin + quad
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum QpStatus {
+    Solved,
+    /// The backend stopped at its reduced accuracy (Clarabel `AlmostSolved`,
+    /// OSQP `SolvedInaccurate`); the point is usable, its bound is not tight.
+    Inaccurate,
+    Infeasible,
+    MaxIter,
+    TimeLimit,
+    /// Numerical failure, unboundedness, NaN, or a panic caught inside the backend.
+    Failed,
+}
+
+#[derive(Debug, Clone)]
+pub struct QpSolution {
+    pub status: QpStatus,
+    /// Primal point (empty unless Solved, Inaccurate, MaxIter or TimeLimit).
+    pub x: Vec<f64>,
+    /// Row multipliers in OSQP's sign convention (see the module doc).
+    pub y: Vec<f64>,
+    /// ½xᵀPx + qᵀx at `x`.
+    pub objective: f64,
+    pub iterations: u32,
+    /// Primal infeasibility certificate (OSQP), when `status == Infeasible`.
+    pub certificate: Option<Vec<f64>>,
+    /// The backend's own status word.
+    pub detail: String,
+}
+
+impl QpSolution {
+    pub fn failed(detail: impl Into<String>) -> Self {
+        QpSolution {
+            status: QpStatus::Failed,
+            x: vec![],
+            y: vec![],
+            objective: f64::NAN,
+            iterations: 0,
+            certificate: None,
+            detail: detail.into(),
+        }
+    }
+    pub fn has_point(&self) -> bool {
+        !self.x.is_empty()
+    }
+}
+
+/// A QP solver set up for one sparsity pattern.
+pub trait QpBackend: Send {
+    /// Replace the row bounds (same length; which rows are equalities may change
+    /// only for backends that say so — Clarabel fixes that at setup).
+    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), String>;
+    fn update_q(&mut self, q: &[f64]) -> Result<(), String>;
+    /// Primal and dual start for the next solve (ignored by interior-point backends).
+    fn warm_start(&mut self, x: &[f64], y: &[f64]);
+    fn solve(&mut self, time_limit_s: f64) -> QpSolution;
+    fn name(&self) -> &'static str;
+}
+
+/// Tolerance level, mapped onto each backend's settings (table in the module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TolerancePreset {
+    Low,
+    #[default]
+    Default,
+    High,
+}
+
+impl TolerancePreset {
+    pub fn clarabel_tol(self) -> f64 {
+        match self {
+            TolerancePreset::Low => 1e-6,
+            TolerancePreset::Default => 1e-8,
+            TolerancePreset::High => 1e-10,
+        }
+    }
+    pub fn osqp_eps(self) -> f64 {
+        match self {
+            TolerancePreset::Low => 1e-4,
+            TolerancePreset::Default => 1e-6,
+            TolerancePreset::High => 1e-8,
+        }
+    }
+}
+
+/// Which QP backend; selectable per run from settings (`qp_backend = "osqp"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum QpBackendKind {
+    #[default]
+    Clarabel,
+    Osqp,
+}
+
+/// Backend options beyond the tolerance preset.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QpOptions {
+    pub preset: TolerancePreset,
+    /// Iteration cap (Clarabel: interior-point iterations; OSQP: ADMM iterations).
+    pub max_iter_clarabel: u32,
+    pub max_iter_osqp: u32,
+    /// OSQP's solution polishing (an active-set refinement of the ADMM point).
+    pub osqp_polish: bool,
+}
+
+impl Default for QpOptions {
+    fn default() -> Self {
+        QpOptions {
+            preset: TolerancePreset::Default,
+            max_iter_clarabel: 100,
+            max_iter_osqp: 20_000,
+            osqp_polish: true,
+        }
+    }
+}
+
+impl QpBackendKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            QpBackendKind::Clarabel => "clarabel",
+            QpBackendKind::Osqp => "osqp",
+        }
+    }
+    /// Set up a backend for `data` (`Err` only for malformed data).
+    pub fn setup(self, data: &QpData, opts: &QpOptions) -> Result<Box<dyn QpBackend>, String> {
+        data.validate()?;
+        Ok(match self {
+            QpBackendKind::Clarabel => Box::new(ClarabelQp::new(data, opts)?),
+            QpBackendKind::Osqp => Box::new(OsqpQp::new(data, opts)?),
+        })
+    }
+}

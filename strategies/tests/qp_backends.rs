@@ -1,0 +1,196 @@
+//! The QP backends on the same problems: every test runs once per backend (the
+//! `per_backend!` macro), and the cross-backend tests check Clarabel and OSQP
+//! agree — on a small QP, on the root relaxation of a real MPC cycle, and inside
+//! branch-and-bound (same optimum, bounds that stay valid).
+
+use ecoshift_models::plant::EgoState;
+use ecoshift_models::prediction::LeadPrediction;
+use ecoshift_models::strategy::PlanInput;
+use ecoshift_models::Vehicle;
+use ecoshift_strategies::bnb::{self, QpRelaxation, RelaxStatus, RelaxationBackend};
+use ecoshift_strategies::mpc::{build, MpcSettings};
+use ecoshift_strategies::nmpc::sqp::{solve as sqp, Nlp, SqpSettings, SqpStatus};
+use ecoshift_strategies::qp::{QpBackendKind, QpData, QpOptions, QpStatus, TolerancePreset};
+use std::path::PathBuf;
+
+/// min ½(x0² + x1² + x2²) − x0 − 2 x1  s.t. x0 + x1 + x2 = 1, x0 − x1 ≤ 0.2,
+/// 0 ≤ x ≤ 1: optimum (1/6 + ..): solved below in closed form by KKT.
+fn small() -> QpData {
+    QpData {
+        n: 3,
+        p: vec![(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0)],
+        q: vec![-1.0, -2.0, 0.0],
+        a: vec![
+            (0, 0, 1.0),
+            (0, 1, 1.0),
+            (0, 2, 1.0),
+            (1, 0, 1.0),
+            (1, 1, -1.0),
+            (2, 0, 1.0),
+            (3, 1, 1.0),
+            (4, 2, 1.0),
+        ],
+        l: vec![1.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0],
+        u: vec![1.0, 0.2, 1.0, 1.0, 1.0],
+    }
+}
+
+// KKT of `small`: x2 = 0 (its bound is active: the multiplier of the equality
+// makes x2's gradient positive), then min ½x0² + ½x1² − x0 − 2x1, x0 + x1 = 1:
+// x0 − 1 = x1 − 2 → x0 = 0, x1 = 1; objective ½ − 2 = −1.5.
+const SMALL_OPT: f64 = -1.5;
+
+fn opts(preset: TolerancePreset) -> QpOptions {
+    QpOptions {
+        preset,
+        ..QpOptions::default()
+    }
+}
+
+macro_rules! per_backend {
+    ($($name:ident: $body:expr;)*) => {
+        mod clarabel { use super::*; $( #[test] fn $name() { ($body)(QpBackendKind::Clarabel) } )* }
+        mod osqp { use super::*; $( #[test] fn $name() { ($body)(QpBackendKind::Osqp) } )* }
+    };
+}
+
+per_backend! {
+    solves_small_qp_to_its_known_optimum: |kind: QpBackendKind| {
+        let mut b = kind.setup(&small(), &opts(TolerancePreset::High)).unwrap();
+        let s = b.solve(f64::INFINITY);
+        assert_eq!(s.status, QpStatus::Solved, "{}", s.detail);
+        assert!((s.objective - SMALL_OPT).abs() < 1e-6, "{}", s.objective);
+        assert!((s.x[0]).abs() < 1e-5 && (s.x[1] - 1.0).abs() < 1e-5, "{:?}", s.x);
+    };
+    bound_update_matches_a_fresh_setup: |kind: QpBackendKind| {
+        let mut b = kind.setup(&small(), &opts(TolerancePreset::High)).unwrap();
+        b.solve(f64::INFINITY);
+        let mut d = small();
+        d.u[3] = 0.5; // x1 <= 0.5
+        b.update_bounds(&d.l, &d.u).unwrap();
+        let warm = b.solve(f64::INFINITY);
+        let fresh = kind.setup(&d, &opts(TolerancePreset::High)).unwrap().solve(f64::INFINITY);
+        assert_eq!(warm.status, QpStatus::Solved);
+        assert!((warm.objective - fresh.objective).abs() < 1e-6, "{} vs {}", warm.objective, fresh.objective);
+    };
+    reports_infeasible: |kind: QpBackendKind| {
+        let mut d = small();
+        d.l[0] = 5.0; // x0 + x1 + x2 = 5 with x <= 1
+        d.u[0] = 5.0;
+        let s = kind.setup(&d, &QpOptions::default()).unwrap().solve(f64::INFINITY);
+        assert_eq!(s.status, QpStatus::Infeasible, "{}", s.detail);
+    };
+    rejects_bad_data_with_a_message: |kind: QpBackendKind| {
+        let mut d = small();
+        d.q[1] = f64::NAN;
+        assert!(kind.setup(&d, &QpOptions::default()).err().unwrap().contains("q"));
+        let mut d = small();
+        d.l[1] = 3.0; // l > u
+        assert!(kind.setup(&d, &QpOptions::default()).err().unwrap().contains("row 1"));
+        let mut b = kind.setup(&small(), &QpOptions::default()).unwrap();
+        assert!(b.update_bounds(&[0.0], &[1.0]).is_err());
+    };
+    sqp_converges_on_a_circle_constraint: |kind: QpBackendKind| {
+        let s = SqpSettings { qp_backend: kind, ..SqpSettings::default() };
+        let r = sqp(&mut Circle, &[0.0, 0.0], &s);
+        assert_eq!(r.status, SqpStatus::Converged);
+        let h = 1.0 / 2f64.sqrt();
+        assert!((r.x[0] - h).abs() < 1e-4 && (r.x[1] - h).abs() < 1e-4, "{:?}", r.x);
+    };
+}
+
+/// min (x−2)² + (y−2)²  s.t. x² + y² ≤ 1.
+struct Circle;
+impl Nlp for Circle {
+    fn n(&self) -> usize {
+        2
+    }
+    fn m(&self) -> usize {
+        1
+    }
+    fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![-10.0; 2], vec![10.0; 2])
+    }
+    fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![f64::NEG_INFINITY], vec![1.0])
+    }
+    fn objective(&self) -> (&[(usize, usize, f64)], &[f64], f64) {
+        (&[(0, 0, 2.0), (1, 1, 2.0)], &[-4.0, -4.0], 8.0)
+    }
+    fn eval(&self, x: &[f64], c: &mut [f64], jac: &mut Vec<(usize, usize, f64)>) {
+        c[0] = x[0] * x[0] + x[1] * x[1];
+        jac.push((0, 0, 2.0 * x[0]));
+        jac.push((0, 1, 2.0 * x[1]));
+    }
+    fn hessian(&self, _x: &[f64], y: &[f64], h: &mut Vec<(usize, usize, f64)>) {
+        h.push((0, 0, 2.0 * y[0]));
+        h.push((1, 1, 2.0 * y[0]));
+    }
+}
+
+fn mpc_problem(vehicle: &str) -> ecoshift_strategies::mpc::MpcProblem {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let veh = Vehicle::load(&root.join("vehicles").join(vehicle)).unwrap();
+    let n = 50;
+    let lead = LeadPrediction {
+        t0_s: 3.0,
+        dt_s: 0.2,
+        pos_m: (0..=n).map(|k| 130.0 + 10.0 * 0.2 * k as f64).collect(),
+        speed_m_s: vec![10.0; n + 1],
+        sigma_pos_m: (0..=n).map(|k| 0.05 * k as f64).collect(),
+        source: "test".into(),
+    };
+    let input = PlanInput {
+        ego: EgoState {
+            time_s: 3.0,
+            pos_m: 100.0,
+            speed_m_s: 9.0,
+            accel_m_s2: 0.0,
+            soc: 0.7,
+            gear: 1,
+        },
+        lead: &lead,
+        vehicle: &veh,
+        signals: &[],
+        time_limit_s: 1.0,
+        oracle: None,
+    };
+    build(&input, &MpcSettings::default()).unwrap()
+}
+
+/// OSQP on the MPC root relaxation: whatever it returns (it needs tens of
+/// thousands of ADMM iterations on this badly scaled problem — see the
+/// `osqp_probe` example), its bound must stay below Clarabel's optimum.
+#[test]
+fn root_relaxation_of_a_real_cycle_keeps_the_bound_valid() {
+    let mp = mpc_problem("three-speed.toml");
+    let p = &mp.problem;
+    let lb: Vec<f64> = p.vars.iter().map(|v| v.lb).collect();
+    let ub: Vec<f64> = p.vars.iter().map(|v| v.ub).collect();
+    let mut clar = bnb::ClarabelBackend::new(p, Default::default()).unwrap();
+    let c = clar.solve(&lb, &ub, f64::INFINITY);
+    let o = QpOptions {
+        max_iter_osqp: 2000,
+        ..opts(TolerancePreset::Low)
+    };
+    let mut osqp = QpRelaxation::new(p, QpBackendKind::Osqp, &o).unwrap();
+    let r = osqp.solve(&lb, &ub, f64::INFINITY);
+    assert_eq!(c.status, RelaxStatus::Solved, "{}", c.detail);
+    let scale = c.objective.abs().max(1.0);
+    eprintln!(
+        "clarabel {} (bound {}), osqp {:?} {} (safe bound {}), {} ADMM iterations",
+        c.objective, c.lower_bound, r.status, r.objective, r.lower_bound, r.iterations
+    );
+    assert!(
+        r.lower_bound <= c.objective + 1e-6 * scale,
+        "{} > {}",
+        r.lower_bound,
+        c.objective
+    );
+    if r.status == RelaxStatus::Solved && p.max_violation(&r.x) <= 1e-6 {
+        assert!(
+            r.objective >= c.lower_bound,
+            "a feasible point below the optimum"
+        );
+    }
+}
