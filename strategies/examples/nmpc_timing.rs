@@ -88,6 +88,7 @@ fn main() {
     if want("nmpc-osqp") {
         let mut s = ecoshift_strategies::nmpc::NmpcSettings::default();
         s.sqp.qp_backend = ecoshift_strategies::qp::QpBackendKind::Osqp;
+        s.sqp.qp.preset = ecoshift_strategies::qp::TolerancePreset::Low;
         run("nmpc single-speed (osqp)", &ss, Nmpc::new(s), dur);
     }
     if want("enum") {
