@@ -7,6 +7,7 @@ mod prediction_fig;
 pub use prediction_fig::prediction_figure;
 mod plot;
 mod tables;
+mod work;
 
 use crate::runner::{read_summaries, run_dir, Paths, RunRow};
 use crate::table::read_parquet;
@@ -70,6 +71,7 @@ pub fn write_report(paths: &Paths, exp: &str) -> Result<()> {
     md.push_str(&tables::energy(&data));
     md.push_str(&tables::paper_vs_ecoshift(&data));
     md.push_str(&tables::solve_time(&data));
+    md.push_str(&work::solver_work(&data));
     md.push_str(&tables::safety_comfort(&data));
     md.push_str(&tables::failures(&data));
     md.push_str(&figures::write_all(paths, &data, &out.join("figures"))?);

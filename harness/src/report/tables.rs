@@ -10,7 +10,7 @@ use std::fmt::Write;
 /// Runs grouped by (suite, strategy-preset, vehicle, predictor).
 type GroupKey = (String, String, String, String);
 
-fn label(r: &RunRow) -> String {
+pub(super) fn label(r: &RunRow) -> String {
     if r.preset == "default" {
         r.strategy.clone()
     } else {
