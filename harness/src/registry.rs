@@ -82,16 +82,18 @@ impl StrategyKind {
                 settings,
                 "enum",
             )?))),
-            StrategyKind::Nmpc => Ok(Box::new(Nmpc::new(merged(
-                NmpcSettings::default(),
-                settings,
-                "nmpc",
-            )?))),
-            StrategyKind::RelaxedNmpc => Ok(Box::new(RelaxedNmpc::new(merged(
-                RelaxedNmpcSettings::default(),
-                settings,
-                "relaxed-nmpc",
-            )?))),
+            StrategyKind::Nmpc => {
+                let s: NmpcSettings = merged(NmpcSettings::default(), settings, "nmpc")?;
+                s.validate().map_err(|e| format!("nmpc settings: {e}"))?;
+                Ok(Box::new(Nmpc::new(s)))
+            }
+            StrategyKind::RelaxedNmpc => {
+                let s: RelaxedNmpcSettings =
+                    merged(RelaxedNmpcSettings::default(), settings, "relaxed-nmpc")?;
+                s.validate()
+                    .map_err(|e| format!("relaxed-nmpc settings: {e}"))?;
+                Ok(Box::new(RelaxedNmpc::new(s)))
+            }
             StrategyKind::Dp => {
                 // `base = "coarse" | "fine"` picks the grid preset the other keys override.
                 let mut table = settings.clone();

@@ -4,6 +4,8 @@
 //! * [`sqp`]: the SQP method over Clarabel QPs (generic NLP trait).
 //! * [`problem`]: the MPC as an NLP on the MIQP builder's cycle data.
 //! * [`relaxed`]: `relaxed-nmpc`, the ratio as a continuous variable.
+//! * [`ipopt`]: IPOPT as the second NLP solver (`solver = "ipopt"`, cargo
+//!   feature `ipopt`; `ffi` and `ipopt_run` hold the C side).
 //!
 //! Each cycle: the MIQP builder's data preparation ([`crate::mpc::build`]: input
 //! checks, lead resampled on the MPC grid, reachable speeds, battery limits, jerk
@@ -13,11 +15,17 @@
 //! which on `three-speed` is 23.6 rad/m, the single-speed ratio; clamped to the
 //! vehicle's gears, so index 0 on a single-speed vehicle).
 
+#[cfg(feature = "ipopt")]
+mod ffi;
+pub mod ipopt;
+#[cfg(feature = "ipopt")]
+mod ipopt_run;
 pub mod problem;
 pub mod psd;
 pub mod relaxed;
 pub mod sqp;
 
+pub use ipopt::{IpoptResult, IpoptSettings, IpoptStatus};
 pub use problem::NmpcNlp;
 pub use relaxed::{RelaxedNmpc, RelaxedNmpcSettings};
 pub use sqp::{SqpResult, SqpSettings, SqpStatus};
@@ -36,7 +44,38 @@ pub struct NmpcSettings {
     /// Fixed gear (0-based) on multi-gear vehicles; clamped to the vehicle.
     pub gear: usize,
     /// Iterations during which the cutoff set follows the iterate (then frozen).
+    /// IPOPT fixes the set at its start point (as `cutoff_freeze_iter = 0`).
     pub cutoff_freeze_iter: usize,
+    /// The NLP solver: `"sqp"` (ours, default) or `"ipopt"` (cargo feature `ipopt`).
+    pub solver: NlpSolver,
+    /// IPOPT's options (used when `solver = "ipopt"`).
+    pub ipopt: IpoptSettings,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NlpSolver {
+    #[default]
+    Sqp,
+    Ipopt,
+}
+
+impl NmpcSettings {
+    /// Rejects a solver this build cannot run and bad IPOPT options.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.solver == NlpSolver::Ipopt {
+            if !ipopt::AVAILABLE {
+                return Err(
+                    "solver: \"ipopt\" needs a build with the cargo feature `ipopt` \
+                     (apt-get install -y coinor-libipopt-dev pkg-config; \
+                     cargo build --release --features ipopt)"
+                        .into(),
+                );
+            }
+            self.ipopt.validate()?;
+        }
+        Ok(())
+    }
 }
 
 impl Default for NmpcSettings {
@@ -46,6 +85,8 @@ impl Default for NmpcSettings {
             sqp: SqpSettings::default(),
             gear: 1,
             cutoff_freeze_iter: 3,
+            solver: NlpSolver::Sqp,
+            ipopt: IpoptSettings::default(),
         }
     }
 }
@@ -214,16 +255,17 @@ pub(crate) fn take_prepared(
     }
 }
 
-/// Solve the fixed-schedule NLP (ratio per step) from a warm start.
-pub(crate) fn solve_fixed(
+/// The fixed-schedule NLP (ratio per step) and its start: the warm start
+/// shifted by the elapsed time, or the cold guess.
+pub fn fixed_nlp(
     mp: &MpcProblem,
     input: &PlanInput<'_>,
     s: &NmpcSettings,
     ratios: &[f64],
     warm: Option<&Warm>,
-) -> (NmpcNlp, SqpResult) {
+) -> (NmpcNlp, Vec<f64>) {
     let bounds: Vec<(f64, f64)> = ratios.iter().map(|&r| (r, r)).collect();
-    let mut nlp = NmpcNlp::new(
+    let nlp = NmpcNlp::new(
         &mp.data,
         input.vehicle,
         &s.mpc,
@@ -237,8 +279,49 @@ pub(crate) fn solve_fixed(
         }
         None => nlp.guess(&[], &[], ratios),
     };
+    (nlp, x0)
+}
+
+/// Solve the fixed-schedule NLP (ratio per step) from a warm start by SQP.
+pub(crate) fn solve_fixed(
+    mp: &MpcProblem,
+    input: &PlanInput<'_>,
+    s: &NmpcSettings,
+    ratios: &[f64],
+    warm: Option<&Warm>,
+) -> (NmpcNlp, SqpResult) {
+    let (mut nlp, x0) = fixed_nlp(mp, input, s, ratios, warm);
     let res = sqp::solve(&mut nlp, &x0, &s.sqp);
     (nlp, res)
+}
+
+/// An IPOPT outcome as a status, the plan-worthy point and stats.
+pub(crate) fn ipopt_outcome(
+    res: &IpoptResult,
+    s: &IpoptSettings,
+) -> (SolveStatus, Option<(Vec<f64>, f64)>, SolveStats) {
+    let status = match res.status {
+        IpoptStatus::Converged => SolveStatus::Optimal,
+        IpoptStatus::Acceptable | IpoptStatus::MaxIter => SolveStatus::NotConverged,
+        IpoptStatus::TimeLimit => SolveStatus::TimeLimit,
+        IpoptStatus::Infeasible => SolveStatus::Infeasible,
+        IpoptStatus::NaN | IpoptStatus::Failed => SolveStatus::NumericalFailure,
+        IpoptStatus::Unavailable => SolveStatus::Fallback,
+    };
+    let sol = res.usable(s);
+    let mut st = SolveStats {
+        objective: sol.as_ref().map(|s| s.1),
+        iterations: res.iterations,
+        ..Default::default()
+    };
+    let e = &mut st.extra;
+    e.insert("ipopt_status".into(), res.status as u8 as f64);
+    e.insert(
+        "ipopt_return_code".into(),
+        res.return_code.map_or(f64::NAN, f64::from),
+    );
+    e.insert("nlp_violation".into(), res.violation);
+    (status, sol, st)
 }
 
 impl Strategy for Nmpc {
@@ -258,16 +341,27 @@ impl Strategy for Nmpc {
         };
         let veh = input.vehicle;
         let r = veh.ratio(s.gear.min(veh.n_gears() - 1));
-        let (nlp, res) = solve_fixed(&mp, input, &s, &vec![r; n], self.warm.as_ref());
-        let (status, sol) = outcome(&res);
+        let (mut nlp, x0) = fixed_nlp(&mp, input, &s, &vec![r; n], self.warm.as_ref());
+        let (status, sol, mut stats) = match s.solver {
+            NlpSolver::Sqp => {
+                let res = sqp::solve(&mut nlp, &x0, &s.sqp);
+                let (status, sol) = outcome(&res);
+                (status, sol.clone(), sqp_stats(&res, sol.map(|s| s.1)))
+            }
+            NlpSolver::Ipopt => {
+                let res = ipopt::solve(&mut nlp, &x0, &s.ipopt, input.time_limit_s);
+                ipopt_outcome(&res, &s.ipopt)
+            }
+        };
         match sol {
-            Some((x, obj)) => {
+            Some((x, _)) => {
                 self.warm = Some(Warm::from_solution(&nlp, &x, input.ego.time_s));
-                plan_of(&nlp, &x, veh, dt, status, sqp_stats(&res, Some(obj)))
+                plan_of(&nlp, &x, veh, dt, status, stats)
             }
             None => {
                 self.warm = None;
-                let mut st = sqp_stats(&res, None);
+                stats.objective = None;
+                let mut st = stats;
                 st.extra.insert("fallback".into(), 1.0);
                 let status = if status == SolveStatus::NotConverged {
                     SolveStatus::NotConverged

@@ -374,6 +374,28 @@ impl Nlp for NmpcNlp {
             self.lo[i] = if act { 0.0 } else { -INF };
         }
     }
+    /// `eval` skips zero derivatives (e.g. a flat envelope segment), so the
+    /// structure is stated: linear rows as built, and per nonlinear row every one
+    /// of (v, a, F_b, r), plus P_b in the two battery rows.
+    fn jacobian_structure(&self, _x: &[f64]) -> Vec<(usize, usize)> {
+        let mut rc: Vec<(usize, usize)> = self
+            .lin
+            .iter()
+            .enumerate()
+            .flat_map(|(i, row)| row.iter().map(move |&(j, _)| (i, j)))
+            .collect();
+        for k in 0..self.n_steps {
+            let vars = [self.v(k), self.a(k), self.fb(k), self.r(k)];
+            for q in 0..NL {
+                let i = self.nl_row(k) + q;
+                rc.extend(vars.iter().map(|&j| (i, j)));
+                if q < 2 {
+                    rc.push((i, self.pb(k)));
+                }
+            }
+        }
+        rc
+    }
     fn eval(&self, x: &[f64], c: &mut [f64], jac: &mut Vec<(usize, usize, f64)>) {
         for (i, coefs) in self.lin.iter().enumerate() {
             c[i] = coefs.iter().map(|&(j, a)| a * x[j]).sum();

@@ -31,6 +31,16 @@ pub struct RelaxedNmpc {
     warm: Option<Warm>,
 }
 
+impl RelaxedNmpcSettings {
+    /// `relaxed-nmpc` runs on our SQP only (its `nmpc.solver` must stay "sqp").
+    pub fn validate(&self) -> Result<(), String> {
+        if self.nmpc.solver != super::NlpSolver::Sqp {
+            return Err("nmpc.solver: relaxed-nmpc supports only \"sqp\"".into());
+        }
+        self.nmpc.validate()
+    }
+}
+
 impl RelaxedNmpc {
     pub fn new(settings: RelaxedNmpcSettings) -> Self {
         RelaxedNmpc {

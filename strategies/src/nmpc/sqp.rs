@@ -43,6 +43,22 @@ pub trait Nlp {
     /// (e.g. which steps lie below the regeneration cutoff). Must settle after a
     /// few iterations so the merit function stays fixed.
     fn update(&mut self, _x: &[f64], _iter: usize) {}
+    /// Every (row, col) at which [`Nlp::eval`] may report a Jacobian entry, for
+    /// solvers that fix the sparsity up front (IPOPT). Default: the entries `eval`
+    /// reports at `x` — override when `eval` skips zeros that can become nonzero.
+    fn jacobian_structure(&self, x: &[f64]) -> Vec<(usize, usize)> {
+        let mut c = vec![0.0; self.m()];
+        let mut jac = vec![];
+        self.eval(x, &mut c, &mut jac);
+        jac.into_iter().map(|(i, j, _)| (i, j)).collect()
+    }
+    /// Every (i, j) at which [`Nlp::hessian`] may report an entry. Default: the
+    /// entries at `x` with all multipliers 1.
+    fn hessian_structure(&self, x: &[f64]) -> Vec<(usize, usize)> {
+        let mut h = vec![];
+        self.hessian(x, &vec![1.0; self.m()], &mut h);
+        h.into_iter().map(|(i, j, _)| (i, j)).collect()
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -114,7 +130,7 @@ pub struct SqpResult {
     pub multipliers: Vec<f64>,
 }
 
-fn quad_obj(q: &[(usize, usize, f64)], c: &[f64], c0: f64, x: &[f64]) -> f64 {
+pub(crate) fn quad_obj(q: &[(usize, usize, f64)], c: &[f64], c0: f64, x: &[f64]) -> f64 {
     let lin: f64 = c.iter().zip(x).map(|(a, b)| a * b).sum();
     let quad: f64 = q
         .iter()
@@ -129,7 +145,7 @@ fn quad_obj(q: &[(usize, usize, f64)], c: &[f64], c0: f64, x: &[f64]) -> f64 {
     c0 + lin + quad
 }
 
-fn grad_obj(q: &[(usize, usize, f64)], c: &[f64], x: &[f64]) -> Vec<f64> {
+pub(crate) fn grad_obj(q: &[(usize, usize, f64)], c: &[f64], x: &[f64]) -> Vec<f64> {
     let mut g = c.to_vec();
     for &(i, j, v) in q {
         if i == j {
@@ -142,7 +158,7 @@ fn grad_obj(q: &[(usize, usize, f64)], c: &[f64], x: &[f64]) -> Vec<f64> {
     g
 }
 
-fn violation(c: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+pub(crate) fn violation(c: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
     c.iter()
         .zip(lo.iter().zip(hi))
         .map(|(&c, (&l, &h))| (l - c).max(c - h).max(0.0))
