@@ -2,6 +2,8 @@
 //! 6 (an equality on a quadratic objective) and 39 (two nonlinear equalities), a
 //! circle constraint with its multiplier — and the outcome mapping: iteration cap,
 //! infeasible problem, NaN and a panicking callback give statuses, not panics.
+//! And on `NmpcNlp` instances from real closed-loop cycles (the committed
+//! strategies/tests/data/nlp_instances/), SQP and IPOPT reach the same optimum.
 //! Without the feature only the settings check runs.
 
 use ecoshift_strategies::nmpc::{ipopt, NlpSolver, NmpcSettings};
@@ -229,5 +231,33 @@ mod with_ipopt {
             assert!(r.callback_error.is_some());
             assert!(r.usable(&set()).is_none());
         }
+    }
+
+    /// One instance per situation label (first in file order), single-speed.
+    #[test]
+    fn sqp_and_ipopt_agree_on_recorded_cycles() {
+        use ecoshift_models::{recorded, Vehicle};
+        use ecoshift_strategies::nmpc::compare::compare;
+        use std::path::Path;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let recs = recorded::read_dir(&root.join("tests/data/nlp_instances")).unwrap();
+        let veh = Vehicle::load(&root.join("../vehicles/single-speed.toml")).unwrap();
+        let mut seen = std::collections::BTreeSet::new();
+        for rec in recs.iter().filter(|r| seen.insert(r.situation.clone())) {
+            let c = compare(rec, &veh, 0).unwrap();
+            eprintln!(
+                "{} {}: sqp {} ({:?}) ipopt {} ({:?}) rel {:.2e}",
+                rec.id,
+                rec.situation,
+                c.sqp.objective,
+                c.sqp.status,
+                c.ipopt.objective,
+                c.ipopt.status,
+                c.rel_diff()
+            );
+            assert!(c.both_converged(), "{}", rec.id);
+            assert!(c.rel_diff() <= 1e-4, "{}: {}", rec.id, c.rel_diff());
+        }
+        assert!(seen.len() >= 4, "{seen:?}");
     }
 }

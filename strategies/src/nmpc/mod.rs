@@ -16,6 +16,8 @@
 //! vehicle's gears, so index 0 on a single-speed vehicle).
 
 #[cfg(feature = "ipopt")]
+pub mod compare;
+#[cfg(feature = "ipopt")]
 mod ffi;
 pub mod ipopt;
 #[cfg(feature = "ipopt")]
