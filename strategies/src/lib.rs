@@ -12,12 +12,16 @@
 //! * [`nmpc`]: `nmpc` (fixed-ratio NLP by SQP over Clarabel) and `relaxed-nmpc`.
 //! * [`enumerate`]: `enum`, gear-schedule enumeration with exact fixed-gear subproblems.
 //! * [`export`]: instance export (free MPS with SOS/QUADOBJ, CPLEX LP, JSON).
+//! * `highs_oa` (feature `highs`): HiGHS as an independent MILP comparator
+//!   (outer-approximated objective, SOS sets with binaries; `milp::outer`).
 
 pub mod bnb;
 pub mod dp;
 pub mod enumerate;
 pub mod export;
 pub mod follower;
+#[cfg(feature = "highs")]
+pub mod highs_oa;
 pub mod milp;
 pub mod miqp;
 pub mod mpc;

@@ -15,6 +15,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod outer;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum VarKind {
     Continuous,
