@@ -9,14 +9,16 @@
 //! (e.g. the ~96 written by `export_crosscheck_set`, see `.ci/checks/scip.sh`).
 //! Per instance: our B&B re-solved cold (Clarabel, rel. gap 1e-6, no MPC warm
 //! starts, one thread) with its status, time and nodes; HiGHS's lower bound L
-//! and the true objective U at its point (`highs_oa`, tol 1e-7), its time and
-//! cut rounds; and the relative position of our optimum in [L, U]. Exits
-//! non-zero if an instance cannot be read or our optimum falls outside the
-//! bracket by more than 1e-6 relative.
+//! and the true objective U at its point (`highs_oa`, defaults), its time and
+//! cut rounds; the relative position of our optimum in [L, U]; and the largest
+//! row/bound violation (`viol`) and integrality/SOS residual (`int`) of our point. Exits non-zero if an instance cannot be
+//! read, HiGHS does not converge, or our optimum falls outside the bracket by
+//! more than 1e-5 relative (our B&B's feasibility tolerance, see tests/highs_oa.rs).
 
 use ecoshift_strategies::bnb::{self, BnbSettings, BnbStatus, ClarabelBackend, ClarabelOptions};
 use ecoshift_strategies::export::read_instance;
 use ecoshift_strategies::highs_oa::{self, OaSettings, OaStatus};
+use ecoshift_strategies::milp::{Problem, SosKind, VarKind};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -37,6 +39,27 @@ fn files(args: &[String]) -> Result<Vec<PathBuf>, String> {
         }
     }
     Ok(out)
+}
+
+/// How far `x` is from integral: the largest |x − round(x)| of an integer
+/// variable, and the largest mass of a set outside its best allowed support.
+fn int_residual(p: &Problem, x: &[f64]) -> f64 {
+    let mut r: f64 = 0.0;
+    for (j, v) in p.vars.iter().enumerate() {
+        if v.kind == VarKind::Integer {
+            r = r.max((x[j] - x[j].round()).abs());
+        }
+    }
+    for s in &p.sets {
+        let m: Vec<f64> = s.vars.iter().map(|&j| x[j].abs()).collect();
+        let total: f64 = m.iter().sum();
+        let keep = match s.kind {
+            SosKind::Sos1 => m.iter().cloned().fold(0.0, f64::max),
+            SosKind::Sos2 => m.windows(2).map(|w| w[0] + w[1]).fold(m[0], f64::max),
+        };
+        r = r.max(total - keep);
+    }
+    r
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -121,7 +144,7 @@ fn main() {
                 lo_rel = (o - l) / s;
                 hi_rel = (u - o) / s;
                 worst = worst.max(-lo_rel).max(-hi_rel);
-                if lo_rel < -1e-6 || hi_rel < -1e-6 {
+                if lo_rel < -1e-5 || hi_rel < -1e-5 {
                     failures += 1;
                 }
             }
@@ -135,12 +158,14 @@ fn main() {
             }
         }
         println!(
-            "{:44} {:>14} {:>8} {:8.1} {:6} | {:>14} {:>14} {:8.1} {:4} | {:9.1e} {:9.1e}",
+            "{:44} {:>14} {:>8} {:8.1} {:6} {:8.1e} {:8.1e} | {:>14} {:>14} {:8.1} {:4} | {:9.1e} {:9.1e}",
             name,
             fmt(our.objective),
             &status[..status.len().min(8)],
             our_ms,
             our.nodes,
+            our.x.as_ref().map_or(f64::NAN, |x| p.max_violation(x)),
+            our.x.as_ref().map_or(f64::NAN, |x| int_residual(p, x)),
             fmt(oa.lower_bound),
             fmt(oa.true_objective),
             oa.time_s * 1e3,

@@ -7,8 +7,8 @@
 //! true objective `U = f(x*)` and the outer-approximation value `O(x*)` differ
 //! by the under-estimation `Δ = U − O(x*) ≥ 0`. While
 //! `Δ > tol · max(|U|, 1)`, every epigraph that under-estimates by more than its
-//! share gets a tangent at `x*` and HiGHS solves again (Kelley's cutting-plane
-//! loop). At the end:
+//! share gets tangents at `x*` and around it and HiGHS solves again (Kelley's
+//! cutting-plane loop). At the end:
 //!
 //! * `lower_bound` = HiGHS's MILP dual bound ≤ OA optimum ≤ MIQP optimum
 //!   (tangents under-estimate a convex objective);
@@ -30,8 +30,9 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct OaSettings {
-    /// Stop when `(U − O(x*)) / max(|U|, 1) ≤ tol`. Default 1e-7 (below the
-    /// 1e-6 relative gap the cross-check instances are solved to).
+    /// Stop when `(U − O(x*)) / max(|U|, 1) ≤ tol`. Default 1e-6 (the relative
+    /// gap the cross-check instances are solved to; much smaller values stall,
+    /// since HiGHS meets each cut only within `primal_feasibility_tolerance`).
     pub tol: f64,
     /// A priori under-estimation bound per one-variable block with finite
     /// bounds (initial tangent grid). Default 1e-6.
@@ -42,6 +43,11 @@ pub struct OaSettings {
     pub max_rounds: u32,
     /// HiGHS `mip_rel_gap`. Default 1e-9.
     pub mip_rel_gap: f64,
+    /// HiGHS `primal_feasibility_tolerance` and `mip_feasibility_tolerance`
+    /// (rows including the cuts, and integrality). Default 1e-9: with HiGHS's
+    /// defaults (1e-7, 1e-6) a MIP solution may violate each new cut by up to
+    /// 1e-6, so the same point comes back and the loop stalls above `tol`.
+    pub feas_tol: f64,
     /// Wall-clock limit over all rounds [s]. Default 60.
     pub time_limit_s: f64,
     /// HiGHS threads. Default 1 (deterministic, one core like our solver).
@@ -51,11 +57,12 @@ pub struct OaSettings {
 impl Default for OaSettings {
     fn default() -> Self {
         OaSettings {
-            tol: 1e-7,
+            tol: 1e-6,
             init_eps: 1e-6,
             max_initial_cuts: 200,
             max_rounds: 100,
             mip_rel_gap: 1e-9,
+            feas_tol: 1e-9,
             time_limit_s: 60.0,
             threads: 1,
         }
@@ -170,16 +177,31 @@ pub fn solve(p: &Problem, s: &OaSettings) -> Result<OaOutcome, String> {
             out.status = OaStatus::RoundLimit;
             break;
         }
-        // Every epigraph above its share of the tolerance gets a tangent at x*:
-        // if none were, Δ would already be within tol.
+        // Every epigraph above its share of the tolerance gets a tangent at x*
+        // (if none were, Δ would already be within tol), and two more at
+        // x* ± h, h = 2√(share/a): then the error is ≤ share on [x* − h, x* + h],
+        // so a next point near this one needs no further round for it.
         let share = s.tol * scale / om.epigraphs.len().max(1) as f64;
         model = Model::from(solved);
+        let mut pt = col.to_vec();
         for e in &om.epigraphs {
-            if e.value(col) - col[e.t] > share {
-                let r = e.cut_at(col, String::new());
+            if e.value(col) - col[e.t] <= share {
+                continue;
+            }
+            let j = e.vars[0];
+            let a = 0.5 * e.q.iter().map(|t| t.2).sum::<f64>();
+            let h = 2.0 * (share / a).sqrt();
+            let (lb, ub) = (om.milp.vars[j].lb, om.milp.vars[j].ub);
+            for y in [col[j], col[j] - h, col[j] + h] {
+                if y < lb || y > ub {
+                    continue;
+                }
+                pt[j] = y;
+                let r = e.cut_at(&pt, String::new());
                 model.add_row(r.lo.., r.coefs.iter().map(|&(j, a)| (cols[j], a)));
                 out.added_cuts += 1;
             }
+            pt[j] = col[j];
         }
     }
     out.time_s = start.elapsed().as_secs_f64();
@@ -204,5 +226,7 @@ fn to_highs(om: &OuterModel, s: &OaSettings) -> (Model, Vec<Col>) {
     model.set_option("threads", s.threads.max(1) as i32);
     model.set_option("mip_rel_gap", s.mip_rel_gap);
     model.set_option("mip_abs_gap", 0.0);
+    model.set_option("primal_feasibility_tolerance", s.feas_tol);
+    model.set_option("mip_feasibility_tolerance", s.feas_tol);
     (model, cols)
 }

@@ -17,9 +17,10 @@
 //!   bounds `[l, u]` gets tangents at `m + 1` equally spaced points, spacing `h`:
 //!   between two neighbouring tangents the largest under-estimation is `a h²/4`
 //!   (at the midpoint), so `h = 2 √(ε/a)` bounds the error by `ε = init_eps` over
-//!   the whole box. Squares with an infinite bound (the spacing slacks) get one
-//!   tangent at the point of the box closest to 0; the cut loop in `highs_oa`
-//!   refines them (`cut_at`).
+//!   the whole box. Squares with an infinite bound (the spacing slacks) get
+//!   tangents at the finite end (or 0) and geometric steps `h·2^k` away from it
+//!   up to 1e6; no a priori bound there, the cut loop in `highs_oa` refines
+//!   them (`cut_at`).
 //! * **SOS1** over binaries (the gear sets: integers in [0, 1]) is just
 //!   `Σ x ≤ 1`; over other members it gets one binary `z_i` per member with
 //!   `l_i z_i ≤ x_i ≤ u_i z_i` and `Σ z ≤ 1`. **SOS2** gets one binary per
@@ -264,10 +265,28 @@ fn initial_points(m: &Problem, e: &Epigraph, eps: f64, max_cuts: usize) -> Vec<f
     let j = e.vars[0];
     let (l, u) = (m.vars[j].lb, m.vars[j].ub);
     let a = 0.5 * e.q.iter().map(|t| t.2).sum::<f64>();
-    if !(l.is_finite() && u.is_finite()) || a <= 0.0 || u <= l {
-        return vec![0.0f64.clamp(l, u)];
+    let home = 0.0f64.clamp(l, u);
+    if a <= 0.0 || u <= l {
+        return vec![home];
     }
     let h = 2.0 * (eps / a).sqrt();
+    if !(l.is_finite() && u.is_finite()) {
+        // Geometric steps away from the finite end (or from 0) up to 1e6: no
+        // accuracy bound, but the cut loop then starts close to the optimum
+        // instead of halving its way there from a far vertex.
+        let mut pts = vec![home];
+        let mut step = h;
+        while step <= 1e6 && pts.len() + 2 <= max_cuts.max(3) {
+            if home + step <= u {
+                pts.push(home + step);
+            }
+            if home - step >= l {
+                pts.push(home - step);
+            }
+            step *= 2.0;
+        }
+        return pts;
+    }
     let segs = (((u - l) / h).ceil() as usize).clamp(1, max_cuts.max(2) - 1);
     (0..=segs)
         .map(|k| l + (u - l) * k as f64 / segs as f64)
