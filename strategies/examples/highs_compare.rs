@@ -13,7 +13,7 @@
 //! cut rounds; the relative position of our optimum in [L, U]; and the largest
 //! row/bound violation (`viol`) and integrality/SOS residual (`int`) of our point. Exits non-zero if an instance cannot be
 //! read, HiGHS does not converge, or our optimum falls outside the bracket by
-//! more than 1e-5 relative (our B&B's feasibility tolerance, see tests/highs_oa.rs).
+//! more than 1e-5 relative (our B&B's integrality tolerances, see tests/highs_oa.rs).
 
 use ecoshift_strategies::bnb::{self, BnbSettings, BnbStatus, ClarabelBackend, ClarabelOptions};
 use ecoshift_strategies::export::read_instance;

@@ -15,10 +15,13 @@
 //! * `true_objective` = `U`, the MIQP objective at a MILP-feasible point, so
 //!   ≥ the MIQP optimum (up to HiGHS's feasibility tolerances, reported as
 //!   `max_violation`);
-//! * `U − lower_bound ≤ tol · max(|U|, 1) + HiGHS's own MIP gap`: the MIQP
-//!   optimum is pinned to that interval. HiGHS is asked for `mip_rel_gap` 1e-9
-//!   but prunes nodes within its 1e-6 MIP feasibility tolerance, so its reported
-//!   gap (`mip_gap`, relative) can be ~1e-7; the outcome carries it.
+//! * `U − lower_bound ≤ tol · max(|U|, 1) + HiGHS's own MIP gap` (asked for
+//!   1e-9; the reported `mip_gap` is in the outcome): the MIQP optimum is
+//!   pinned to that interval.
+//!
+//! HiGHS's feasibility tolerances are tightened to 1e-9 (`feas_tol`): with its
+//! defaults a MIP solution may violate a new cut by up to 1e-6, the same point
+//! comes back and the loop stalls above `tol`.
 
 use crate::milp::outer::{outer_model, OuterModel};
 use crate::milp::{Problem, VarKind};

@@ -3,7 +3,7 @@
 //! instances. The accuracy statement checked: HiGHS's lower bound L and the true
 //! objective U at its point bracket the MIQP optimum, `U − L ≤ 1e-6·max(|U|, 1)`
 //! + HiGHS's reported MIP gap, and our optimum lies in `[L, U]` up to our own gap
-//! and 1e-5 relative for our B&B's feasibility tolerance (see `agrees`).
+//! and 1e-5 relative for our B&B's integrality tolerances (see `agrees`).
 
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::scenario::manifest::load_scenario;
@@ -36,7 +36,7 @@ fn bracket(p: &Problem, o: &OaOutcome) -> (f64, f64) {
     let (l, u) = (o.lower_bound.unwrap(), o.true_objective.unwrap());
     let scale = u.abs().max(1.0);
     assert!(l <= o.oa_objective.unwrap() + 1e-9 * scale, "{o:?}");
-    // OA tolerance 1e-6 plus HiGHS's own gap (its pruning tolerance, ≤ 1e-6)
+    // OA tolerance 1e-6 plus HiGHS's own reported gap
     let g = o.mip_gap.unwrap();
     assert!(g <= 1e-6, "HiGHS gap {g}");
     assert!(
@@ -52,10 +52,11 @@ fn bracket(p: &Problem, o: &OaOutcome) -> (f64, f64) {
 }
 
 /// Our optimum `f` (with our relative gap `gap`) lies in [L, U] up to 1e-5
-/// relative: our B&B accepts an incumbent whose rows are violated by up to its
-/// `feas_tol` (1e-5 absolute), and through the big-M and McCormick rows that
-/// buys objective: on the 96 cross-check instances ours is below HiGHS's lower
-/// bound by up to 4.5e-6 relative (three-speed), never more.
+/// relative: our B&B accepts an incumbent whose integer variables and SOS sets
+/// are off by up to its `int_tol`/`sos_tol` (1e-5), and that buys objective: on
+/// the 96 cross-check instances ours is below HiGHS's lower bound by up to
+/// 4.6e-6 relative (three-speed, an integrality/SOS residual of 3.3e-6 at a
+/// point that meets every row to 1e-10), never more.
 fn agrees(f: f64, gap: f64, l: f64, u: f64) {
     let scale = u.abs().max(1.0);
     assert!(
