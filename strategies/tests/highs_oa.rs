@@ -2,7 +2,7 @@
 //! MIQPs whose optimum is known by enumeration, and on real exported MPC
 //! instances. The accuracy statement checked: HiGHS's lower bound L and the true
 //! objective U at its point bracket the MIQP optimum, `U − L ≤ 1e-6·max(|U|, 1)`
-//! + HiGHS's reported MIP gap, and our optimum lies in `[L, U]` up to our own gap
+//! plus HiGHS's reported MIP gap, and our optimum lies in `[L, U]` up to our own gap
 //! and 1e-5 relative for our B&B's integrality tolerances (see `agrees`).
 
 use ecoshift_models::plant::EgoState;

@@ -119,7 +119,7 @@ pub fn outer_model(
     };
     let mut epigraphs = vec![];
     for (b, (vars, q)) in blocks(p)?.into_iter().enumerate() {
-        let squares: Vec<(Vec<usize>, Vec<(usize, usize, f64)>)> = if vars.len() == 1 {
+        let squares: Vec<Block> = if vars.len() == 1 {
             vec![(vars, q)]
         } else {
             let l = cholesky(p, &vars, &q)?;
@@ -182,8 +182,11 @@ pub fn outer_model(
     })
 }
 
+/// A block of `Q`: its variables and its triplets.
+type Block = (Vec<usize>, Vec<(usize, usize, f64)>);
+
 /// Connected blocks of `Q`, each checked convex.
-fn blocks(p: &Problem) -> Result<Vec<(Vec<usize>, Vec<(usize, usize, f64)>)>, String> {
+fn blocks(p: &Problem) -> Result<Vec<Block>, String> {
     let n = p.n_vars();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -197,8 +200,7 @@ fn blocks(p: &Problem) -> Result<Vec<(Vec<usize>, Vec<(usize, usize, f64)>)>, St
         let (a, b) = (find(&mut parent, i), find(&mut parent, j));
         parent[a] = b;
     }
-    let mut by_root: std::collections::BTreeMap<usize, (Vec<usize>, Vec<(usize, usize, f64)>)> =
-        Default::default();
+    let mut by_root: std::collections::BTreeMap<usize, Block> = Default::default();
     for &(i, j, v) in &p.q {
         let r = find(&mut parent, i);
         let e = by_root.entry(r).or_default();
