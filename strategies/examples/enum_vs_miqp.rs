@@ -18,7 +18,10 @@ use std::path::{Path, PathBuf};
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut args = std::env::args().skip(1);
-    let dir = args.next().map(PathBuf::from).unwrap_or_else(|| root.join("strategies/tests/data/nlp_instances"));
+    let dir = args
+        .next()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("strategies/tests/data/nlp_instances"));
     let limit: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(5.0);
     let veh = Vehicle::load(&root.join("vehicles/three-speed.toml")).expect("three-speed vehicle");
     let cycles = match read_dir(&dir) {
@@ -39,7 +42,13 @@ fn main() {
         let pm = m.plan(&input);
         e.prepare(&input);
         let pe = e.plan(&input);
-        let first = |g: &[usize]| g.iter().take(5).map(|x| (x + 1).to_string()).collect::<Vec<_>>().join("");
+        let first = |g: &[usize]| {
+            g.iter()
+                .take(5)
+                .map(|x| (x + 1).to_string())
+                .collect::<Vec<_>>()
+                .join("")
+        };
         let (om, oe) = (pm.stats.objective, pe.stats.objective);
         let rel = match (om, oe) {
             (Some(a), Some(b)) => (b - a) / a.abs().max(1.0),

@@ -172,3 +172,71 @@ fn trace_first_cycle() {
     let r = closed_loop(&veh, &sc, &mut s, 3.0, 5.0);
     report("trace", &r);
 }
+
+/// An SQP that may not converge (one iteration allowed) reports `NotConverged`
+/// and still hands the loop a finite plan; the loop goes on without collision.
+#[test]
+fn non_convergence_is_a_status_and_the_loop_goes_on() {
+    let veh = vehicle("single-speed");
+    let sc = constant_lead(8.0, 10.0, 12.0, 25.0);
+    let mut s = NmpcSettings::default();
+    s.sqp.max_iter = 1;
+    let mut nmpc = Nmpc::new(s);
+    let r = closed_loop(&veh, &sc, &mut nmpc, 8.0, 1.0);
+    let counts = report("nmpc max_iter=1", &r);
+    assert!(counts.contains_key("not-converged"), "{counts:?}");
+    assert!(r.min_gap_m > 0.0, "collision: {}", r.min_gap_m);
+    for c in &r.cycles {
+        assert!(c.plan.accel_m_s2.iter().all(|a| a.is_finite()));
+    }
+}
+
+/// A lead stopped 2 m ahead of an ego at 10 m/s: no plan keeps the spacing. The
+/// soft spacing rows make it a slack-priced optimum (or a stated failure), never
+/// a panic or a non-finite plan.
+#[test]
+fn infeasible_start_is_a_status() {
+    let veh = vehicle("single-speed");
+    let lead = LeadPrediction {
+        t0_s: 0.0,
+        dt_s: 0.2,
+        pos_m: vec![2.0; 51],
+        speed_m_s: vec![0.0; 51],
+        sigma_pos_m: vec![0.0; 51],
+        source: "test".into(),
+    };
+    let input = PlanInput {
+        ego: EgoState {
+            time_s: 0.0,
+            pos_m: 0.0,
+            speed_m_s: 10.0,
+            accel_m_s2: 0.0,
+            soc: 0.6,
+            gear: 0,
+        },
+        lead: &lead,
+        vehicle: &veh,
+        signals: &[],
+        time_limit_s: 1.0,
+        oracle: None,
+    };
+    let mut a: Box<dyn Strategy> = Box::new(Nmpc::default());
+    let mut b: Box<dyn Strategy> = Box::new(RelaxedNmpc::new(RelaxedNmpcSettings::default()));
+    for s in [&mut a, &mut b] {
+        s.prepare(&input);
+        let p = s.plan(&input);
+        assert_eq!(p.accel_m_s2.len(), 50);
+        assert!(p.accel_m_s2.iter().all(|a| a.is_finite()));
+        if p.status.is_success() {
+            // The plan brakes (from the first step, within the jerk limit) and
+            // pays for the violated spacing in slack.
+            assert!(p.stats.slack_active_steps.unwrap_or(0) > 0, "{:?}", p.stats);
+            let hardest = p.accel_m_s2.iter().copied().fold(f64::INFINITY, f64::min);
+            assert!(
+                p.accel_m_s2[0] < 0.0 && hardest < -2.0,
+                "{:?}",
+                p.accel_m_s2
+            );
+        }
+    }
+}

@@ -107,3 +107,35 @@ fn iteration_cap_reports_max_iter() {
     assert_eq!(r.status, SqpStatus::MaxIter);
     assert_eq!(r.iterations, 1);
 }
+
+/// An NLP whose evaluation turns NaN (a backend or model fault) stops the SQP
+/// with `QpFailed`, never a panic or a NaN iterate.
+#[test]
+fn nan_from_the_model_is_a_status() {
+    struct NanAfterStart;
+    impl Nlp for NanAfterStart {
+        fn n(&self) -> usize {
+            1
+        }
+        fn m(&self) -> usize {
+            1
+        }
+        fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+            (vec![-1.0], vec![1.0])
+        }
+        fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+            (vec![f64::NEG_INFINITY], vec![0.5])
+        }
+        fn objective(&self) -> (&[(usize, usize, f64)], &[f64], f64) {
+            (&[(0, 0, 2.0)], &[-1.0], 0.0)
+        }
+        fn eval(&self, x: &[f64], c: &mut [f64], jac: &mut Vec<(usize, usize, f64)>) {
+            c[0] = if x[0] != 0.0 { f64::NAN } else { 0.0 };
+            jac.push((0, 0, 1.0));
+        }
+        fn hessian(&self, _x: &[f64], _y: &[f64], _h: &mut Vec<(usize, usize, f64)>) {}
+    }
+    let r = solve(&mut NanAfterStart, &[0.0], &SqpSettings::default());
+    assert_eq!(r.status, SqpStatus::QpFailed);
+    assert!(r.x.iter().all(|v| v.is_finite()));
+}
