@@ -3,6 +3,7 @@
 //! constraint x·y ≥ 1 (the structure of P_m = v F_r). Also the iteration cap.
 
 use ecoshift_strategies::nmpc::sqp::{solve, Nlp, SqpSettings, SqpStatus};
+use ecoshift_strategies::qp::QpBackendKind;
 
 /// min (x−2)² + (y−2)²  s.t. x² + y² ≤ 1: optimum (1/√2, 1/√2).
 struct Circle;
@@ -63,7 +64,21 @@ impl Nlp for Bilinear {
 
 #[test]
 fn circle_converges_to_the_known_optimum() {
-    let r = solve(&mut Circle, &[0.0, 0.0], &SqpSettings::default());
+    circle_with(QpBackendKind::Clarabel);
+}
+
+/// The same SQP with OSQP solving its step QPs (a looser preset: ADMM).
+#[test]
+fn circle_converges_with_osqp_steps() {
+    circle_with(QpBackendKind::Osqp);
+}
+
+fn circle_with(kind: QpBackendKind) {
+    let settings = SqpSettings {
+        qp_backend: kind,
+        ..SqpSettings::default()
+    };
+    let r = solve(&mut Circle, &[0.0, 0.0], &settings);
     let s = std::f64::consts::FRAC_1_SQRT_2;
     eprintln!(
         "{:?} x={:?} iters={} kkt={}",

@@ -9,7 +9,6 @@ use ecoshift_models::strategy::PlanInput;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::bnb::{self, QpRelaxation, RelaxStatus, RelaxationBackend};
 use ecoshift_strategies::mpc::{build, MpcSettings};
-use ecoshift_strategies::nmpc::sqp::{solve as sqp, Nlp, SqpSettings, SqpStatus};
 use ecoshift_strategies::qp::{QpBackendKind, QpData, QpOptions, QpStatus, TolerancePreset};
 use std::path::PathBuf;
 
@@ -90,42 +89,6 @@ per_backend! {
         let mut b = kind.setup(&small(), &QpOptions::default()).unwrap();
         assert!(b.update_bounds(&[0.0], &[1.0]).is_err());
     };
-    sqp_converges_on_a_circle_constraint: |kind: QpBackendKind| {
-        let s = SqpSettings { qp_backend: kind, ..SqpSettings::default() };
-        let r = sqp(&mut Circle, &[0.0, 0.0], &s);
-        assert_eq!(r.status, SqpStatus::Converged);
-        let h = 1.0 / 2f64.sqrt();
-        assert!((r.x[0] - h).abs() < 1e-4 && (r.x[1] - h).abs() < 1e-4, "{:?}", r.x);
-    };
-}
-
-/// min (x−2)² + (y−2)²  s.t. x² + y² ≤ 1.
-struct Circle;
-impl Nlp for Circle {
-    fn n(&self) -> usize {
-        2
-    }
-    fn m(&self) -> usize {
-        1
-    }
-    fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        (vec![-10.0; 2], vec![10.0; 2])
-    }
-    fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        (vec![f64::NEG_INFINITY], vec![1.0])
-    }
-    fn objective(&self) -> (&[(usize, usize, f64)], &[f64], f64) {
-        (&[(0, 0, 2.0), (1, 1, 2.0)], &[-4.0, -4.0], 8.0)
-    }
-    fn eval(&self, x: &[f64], c: &mut [f64], jac: &mut Vec<(usize, usize, f64)>) {
-        c[0] = x[0] * x[0] + x[1] * x[1];
-        jac.push((0, 0, 2.0 * x[0]));
-        jac.push((0, 1, 2.0 * x[1]));
-    }
-    fn hessian(&self, _x: &[f64], y: &[f64], h: &mut Vec<(usize, usize, f64)>) {
-        h.push((0, 0, 2.0 * y[0]));
-        h.push((1, 1, 2.0 * y[0]));
-    }
 }
 
 fn mpc_problem(vehicle: &str) -> ecoshift_strategies::mpc::MpcProblem {

@@ -88,6 +88,21 @@ impl SosSet {
     }
 }
 
+/// ½xᵀQx from upper-triangular triplets with full values (the convention of
+/// every quadratic objective in this crate: diagonal entries are halved,
+/// off-diagonal ones count once for both halves of the symmetric matrix).
+pub fn quad_form(q: &[(usize, usize, f64)], x: &[f64]) -> f64 {
+    q.iter()
+        .map(|&(i, j, v)| {
+            if i == j {
+                0.5 * v * x[i] * x[i]
+            } else {
+                v * x[i] * x[j]
+            }
+        })
+        .sum()
+}
+
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Problem {
     pub name: String,
@@ -134,18 +149,7 @@ impl Problem {
 
     pub fn objective(&self, x: &[f64]) -> f64 {
         let lin: f64 = self.c.iter().zip(x).map(|(c, x)| c * x).sum();
-        let quad: f64 = self
-            .q
-            .iter()
-            .map(|&(i, j, v)| {
-                if i == j {
-                    0.5 * v * x[i] * x[i]
-                } else {
-                    v * x[i] * x[j]
-                }
-            })
-            .sum();
-        self.c0 + lin + quad
+        self.c0 + lin + quad_form(&self.q, x)
     }
 
     /// Largest violation of rows and bounds (absolute), ignoring integrality.

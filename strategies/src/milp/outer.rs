@@ -45,16 +45,7 @@ pub struct Epigraph {
 impl Epigraph {
     /// `f_C(x)` at a MILP point `x`.
     pub fn value(&self, x: &[f64]) -> f64 {
-        self.q
-            .iter()
-            .map(|&(i, j, v)| {
-                if i == j {
-                    0.5 * v * x[i] * x[i]
-                } else {
-                    v * x[i] * x[j]
-                }
-            })
-            .sum()
+        super::quad_form(&self.q, x)
     }
 
     /// The tangent cut at `x̄` as a row `t − ∇fᵀx ≥ −f(x̄)` (f is homogeneous

@@ -132,17 +132,7 @@ pub struct SqpResult {
 
 pub(crate) fn quad_obj(q: &[(usize, usize, f64)], c: &[f64], c0: f64, x: &[f64]) -> f64 {
     let lin: f64 = c.iter().zip(x).map(|(a, b)| a * b).sum();
-    let quad: f64 = q
-        .iter()
-        .map(|&(i, j, v)| {
-            if i == j {
-                0.5 * v * x[i] * x[i]
-            } else {
-                v * x[i] * x[j]
-            }
-        })
-        .sum();
-    c0 + lin + quad
+    c0 + lin + crate::milp::quad_form(q, x)
 }
 
 pub(crate) fn grad_obj(q: &[(usize, usize, f64)], c: &[f64], x: &[f64]) -> Vec<f64> {

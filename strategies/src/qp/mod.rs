@@ -101,18 +101,7 @@ impl QpData {
     /// ½xᵀPx + qᵀx.
     pub fn objective(&self, x: &[f64]) -> f64 {
         let lin: f64 = self.q.iter().zip(x).map(|(a, b)| a * b).sum();
-        let quad: f64 = self
-            .p
-            .iter()
-            .map(|&(i, j, v)| {
-                if i == j {
-                    0.5 * v * x[i] * x[i]
-                } else {
-                    v * x[i] * x[j]
-                }
-            })
-            .sum();
-        lin + quad
+        lin + crate::milp::quad_form(&self.p, x)
     }
 }
 
