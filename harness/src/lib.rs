@@ -6,11 +6,15 @@
 //! * [`registry`]: strategy and predictor names to implementations.
 //! * [`experiment`], [`runner`]: experiments as data, resumable parallel runs.
 //! * [`table`]: polars tables and atomic writers. [`report`]: Markdown + figures.
+//! * [`instances`], [`gate`]: the recorded instance set and the performance gates.
 
 pub mod cli;
 pub mod experiment;
 pub mod export;
+pub mod gate;
+pub mod instances;
 pub mod metrics;
+pub mod perf_cli;
 pub mod prediction_eval;
 pub mod provenance;
 pub mod registry;

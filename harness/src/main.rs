@@ -40,6 +40,16 @@ enum Command {
     },
     /// Write the exact MIQP instance `miqp` solved at one control cycle (MPS, LP or JSON).
     Export(cli::ExportArgs),
+    /// Record, list or export the recorded control cycles in benches/instances/.
+    Instances {
+        #[command(subcommand)]
+        command: ecoshift::perf_cli::InstancesCommand,
+    },
+    /// Performance gates on the recorded instances: solver work counts and callgrind instruction counts against committed baselines.
+    Gate {
+        #[command(subcommand)]
+        command: ecoshift::perf_cli::GateCommand,
+    },
 }
 
 fn main() {
@@ -70,6 +80,8 @@ fn real_main() -> Result<()> {
         Command::Report(a) => cli::report(&paths, a),
         Command::Export(a) => cli::export(&paths, a),
         Command::Prediction { command } => cli::prediction(&paths, command),
+        Command::Instances { command } => ecoshift::perf_cli::instances_cmd(&paths, command),
+        Command::Gate { command } => ecoshift::perf_cli::gate_cmd(&paths, command),
     }
 }
 

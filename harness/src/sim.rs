@@ -188,7 +188,7 @@ pub fn run_closed_loop(
     }
 }
 
-fn plan_is_usable(plan: &Plan, n_gears: usize) -> bool {
+pub fn plan_is_usable(plan: &Plan, n_gears: usize) -> bool {
     !plan.accel_m_s2.is_empty()
         && plan.dt_s > 0.0
         && plan.gear.len() == plan.accel_m_s2.len()

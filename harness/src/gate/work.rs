@@ -1,0 +1,282 @@
+//! `gate work`: replay every recorded instance with every configuration of
+//! `benches/gates.toml`, record the solver's own counters (`Plan.stats`: nodes,
+//! relaxations, iterations, objective) and status, and compare with the
+//! committed baseline (`benches/baseline/work_counts.csv`).
+//!
+//! Fails when a configuration's total of a counter grows by more than
+//! `work.max_total_growth`, an instance's objective is worse by more than
+//! `work.objective_rel_tol` (relative to max(|baseline|, 1)), a status goes from
+//! success to failure, or a (instance, config) pair is missing on either side.
+//! `gate work --update` rewrites the baseline.
+
+use super::{replay, GateFile};
+use crate::runner::Paths;
+use anyhow::{anyhow, Context, Result};
+use ecoshift_models::recorded::RecordedCycle;
+use ecoshift_models::strategy::SolveStatus;
+use ecoshift_models::Vehicle;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorkRow {
+    pub instance: String,
+    pub config: String,
+    pub status: String,
+    pub nodes: u64,
+    pub relaxations: u64,
+    pub iterations: u64,
+    /// Empty when the solve returned no objective.
+    pub objective: Option<f64>,
+}
+
+pub const COUNTERS: [&str; 3] = ["nodes", "relaxations", "iterations"];
+
+impl WorkRow {
+    pub fn counter(&self, name: &str) -> u64 {
+        match name {
+            "nodes" => self.nodes,
+            "relaxations" => self.relaxations,
+            _ => self.iterations,
+        }
+    }
+    fn success(&self) -> bool {
+        status_success(&self.status)
+    }
+}
+
+fn status_success(s: &str) -> bool {
+    use SolveStatus::*;
+    [Optimal, GapReached, TimeLimit, Rule]
+        .iter()
+        .any(|st| st.as_str() == s)
+}
+
+/// Replays the whole set; rows in (config order, instance id) order. Returns the
+/// rows and the wall time per configuration (for people; not compared).
+pub fn run(
+    paths: &Paths,
+    gates: &GateFile,
+    set: &[RecordedCycle],
+) -> Result<(Vec<WorkRow>, Vec<f64>)> {
+    let mut rows = vec![];
+    let mut secs = vec![];
+    for c in &gates.configs {
+        let veh = Vehicle::load(&paths.vehicle(&c.vehicle))?;
+        let t0 = std::time::Instant::now();
+        let part: Vec<WorkRow> = set
+            .par_iter()
+            .map(|rec| {
+                let mut st = c
+                    .build(false)
+                    .map_err(|e| anyhow!("config `{}`: {e}", c.name))?;
+                let plan = replay(st.as_mut(), rec, &veh, gates.work.time_limit_s);
+                Ok(WorkRow {
+                    instance: rec.id.clone(),
+                    config: c.name.clone(),
+                    status: plan.status.as_str().to_owned(),
+                    nodes: plan.stats.nodes,
+                    relaxations: plan.stats.relaxations,
+                    iterations: plan.stats.iterations,
+                    objective: plan.stats.objective,
+                })
+            })
+            .collect::<Result<_>>()?;
+        secs.push(t0.elapsed().as_secs_f64());
+        rows.extend(part);
+    }
+    Ok((rows, secs))
+}
+
+pub fn write_csv(path: &Path, rows: &[WorkRow]) -> Result<()> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    for r in rows {
+        w.serialize(r)?;
+    }
+    let body = w.into_inner().map_err(|e| anyhow!("{e}"))?;
+    let mut text = format!(
+        "# Work counts of `ecoshift gate work` (benches/gates.toml); regenerate with `cargo run --release -- gate work --update`.\n# built with {}\n",
+        super::instructions::RUSTC
+    );
+    text.push_str(&String::from_utf8_lossy(&body));
+    crate::table::write_atomic(path, text.as_bytes())
+}
+
+pub fn read_csv(path: &Path) -> Result<Vec<WorkRow>> {
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
+        .with_context(|| {
+            format!(
+                "reading {} (create it with `gate work --update`)",
+                path.display()
+            )
+        })?;
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| row.with_context(|| format!("{}: data row {}", path.display(), i + 1)))
+        .collect()
+}
+
+/// The comparison: printable report and whether the gate passes.
+pub struct Verdict {
+    pub text: String,
+    pub pass: bool,
+}
+
+fn pct(base: f64, now: f64) -> String {
+    if base == now {
+        "0.0%".into()
+    } else if base == 0.0 {
+        "new".into()
+    } else {
+        format!("{:+.1}%", 100.0 * (now - base) / base)
+    }
+}
+
+pub fn compare(gates: &GateFile, base: &[WorkRow], now: &[WorkRow]) -> Verdict {
+    let w = &gates.work;
+    let key = |r: &WorkRow| (r.config.clone(), r.instance.clone());
+    let b: BTreeMap<_, _> = base.iter().map(|r| (key(r), r)).collect();
+    let n: BTreeMap<_, _> = now.iter().map(|r| (key(r), r)).collect();
+    let mut failures: Vec<String> = vec![];
+    let mut text = format!(
+        "{:<24} {:>5} {:>22} {:>24} {:>24}  {}\n",
+        "config",
+        "inst",
+        "nodes base->now",
+        "relaxations base->now",
+        "iterations base->now",
+        "status"
+    );
+    let configs: Vec<&str> = gates.configs.iter().map(|c| c.name.as_str()).collect();
+    for cfg in &configs {
+        let pairs: Vec<(&WorkRow, &WorkRow)> = n
+            .iter()
+            .filter(|((c, _), _)| c == cfg)
+            .filter_map(|(k, nr)| b.get(k).map(|br| (*br, *nr)))
+            .collect();
+        let missing = b
+            .keys()
+            .filter(|(c, _)| c == cfg)
+            .filter(|k| !n.contains_key(*k))
+            .count();
+        let added = n
+            .keys()
+            .filter(|(c, _)| c == cfg)
+            .filter(|k| !b.contains_key(*k))
+            .count();
+        if missing + added > 0 {
+            failures.push(format!(
+                "{cfg}: {added} instance(s) without baseline, {missing} baseline instance(s) not replayed (instance set or config changed: `gate work --update`)"
+            ));
+        }
+        let mut cells = vec![];
+        let mut grown = false;
+        for c in COUNTERS {
+            let tb: u64 = pairs.iter().map(|(x, _)| x.counter(c)).sum();
+            let tn: u64 = pairs.iter().map(|(_, y)| y.counter(c)).sum();
+            if (tn as f64) > (tb as f64) * (1.0 + w.max_total_growth) {
+                grown = true;
+                failures.push(format!(
+                    "{cfg}: total {c} {tb} -> {tn} ({}), over the +{:.0}% threshold",
+                    pct(tb as f64, tn as f64),
+                    100.0 * w.max_total_growth
+                ));
+            }
+            cells.push(format!("{tb}->{tn} ({})", pct(tb as f64, tn as f64)));
+        }
+        let mut broke = vec![];
+        for (x, y) in &pairs {
+            if x.success() && !y.success() {
+                broke.push(format!(
+                    "{}: status {} -> {}",
+                    x.instance, x.status, y.status
+                ));
+            }
+            match (x.objective, y.objective) {
+                (Some(ob), Some(on)) if (on - ob) / ob.abs().max(1.0) > w.objective_rel_tol => {
+                    broke.push(format!(
+                        "{}: objective {ob:.9} -> {on:.9} (worse by {:.3e} relative, tolerance {:.0e})",
+                        x.instance,
+                        (on - ob) / ob.abs().max(1.0),
+                        w.objective_rel_tol
+                    ))
+                }
+                (Some(ob), None) => broke.push(format!("{}: objective {ob:.9} -> none", x.instance)),
+                _ => {}
+            }
+        }
+        let ok = pairs.iter().filter(|(_, y)| y.success()).count();
+        text += &format!(
+            "{:<24} {:>5} {:>22} {:>24} {:>24}  {ok}/{} ok\n",
+            cfg,
+            pairs.len(),
+            cells[0],
+            cells[1],
+            cells[2],
+            pairs.len()
+        );
+        failures.extend(broke.iter().map(|m| format!("{cfg}: {m}")));
+        if grown {
+            text += &per_instance_diff(cfg, &pairs);
+        }
+    }
+    let pass = failures.is_empty();
+    if !pass {
+        text += &format!("\nFAIL: {} problem(s)\n", failures.len());
+        for f in &failures {
+            text += &format!("  {f}\n");
+        }
+        text += "If the change is intended, update the baseline: cargo run --release -- gate work --update\n";
+    } else {
+        text += &format!(
+            "\nPASS: totals within +{:.0}%, objectives within {:.0e} relative, no status lost\n",
+            100.0 * w.max_total_growth,
+            w.objective_rel_tol
+        );
+    }
+    Verdict { text, pass }
+}
+
+/// The instances whose counters changed most, for a configuration over threshold.
+fn per_instance_diff(cfg: &str, pairs: &[(&WorkRow, &WorkRow)]) -> String {
+    let mut lines: Vec<(u64, String)> = vec![];
+    for (x, y) in pairs {
+        for c in COUNTERS {
+            let (a, b) = (x.counter(c), y.counter(c));
+            if a != b {
+                lines.push((
+                    a.abs_diff(b),
+                    format!(
+                        "    {:<28} {:<22} {:<12} {:>10} {:>10} {:>8}\n",
+                        x.instance,
+                        cfg,
+                        c,
+                        a,
+                        b,
+                        pct(a as f64, b as f64)
+                    ),
+                ));
+            }
+        }
+    }
+    lines.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+    let shown = lines.len().min(30);
+    let mut s = format!(
+        "    {:<28} {:<22} {:<12} {:>10} {:>10} {:>8}\n",
+        "instance", "config", "counter", "baseline", "now", "change"
+    );
+    for (_, l) in &lines[..shown] {
+        s += l;
+    }
+    if lines.len() > shown {
+        s += &format!(
+            "    ... and {} more changed counters\n",
+            lines.len() - shown
+        );
+    }
+    s
+}

@@ -1,0 +1,164 @@
+//! `instances record`: run the closed loop on a few scenarios, label every control
+//! cycle by situation, and keep a deterministic selection that covers each
+//! situation and each scenario.
+//!
+//! The loop is `nmpc` on the `single-speed` vehicle with the `ukf-pw` predictor
+//! (the paper's baseline, ~40 ms per cycle, never over budget), so the captured
+//! states are eco-driving states rather than a rule-based follower's. Cycles are
+//! replayed later with any strategy and vehicle; what was captured is only what
+//! the controller knew (`RecordedCycle`).
+
+use super::classify::{classify, SITUATIONS};
+use crate::registry::{PredictorKind, StrategyKind};
+use crate::runner::Paths;
+use crate::sim::{run_closed_loop, LoopSettings};
+use anyhow::{anyhow, bail, Result};
+use ecoshift_models::recorded::{self, RecordedCycle, FORMAT_VERSION};
+use ecoshift_models::scenario::manifest;
+use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
+use ecoshift_models::Vehicle;
+use rayon::prelude::*;
+use std::path::Path;
+
+/// The default sources: several paper-sumo runs, one th55-like run, both cycles.
+pub const DEFAULT_SCENARIOS: [&str; 6] = [
+    "paper-sumo/run-01",
+    "paper-sumo/run-04",
+    "paper-sumo/run-07",
+    "th55-like/run-01",
+    "cycles/udds",
+    "cycles/hwfet",
+];
+const STRATEGY: StrategyKind = StrategyKind::Nmpc;
+const VEHICLE: &str = "single-speed";
+const PREDICTOR: PredictorKind = PredictorKind::UkfPw;
+
+/// Wraps the loop's strategy and keeps every input it was given.
+struct Tap {
+    inner: Box<dyn Strategy>,
+    scenario: String,
+    seen: Vec<RecordedCycle>,
+}
+
+impl Strategy for Tap {
+    fn prepare(&mut self, input: &PlanInput<'_>) {
+        self.inner.prepare(input);
+    }
+    fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
+        let cycle = self.seen.len();
+        self.seen.push(RecordedCycle {
+            format_version: FORMAT_VERSION,
+            id: format!("{}-c{cycle:04}", self.scenario.replace('/', "-")),
+            scenario: self.scenario.clone(),
+            cycle,
+            situation: classify(&input.ego, input.lead, input.signals).to_owned(),
+            captured_with: format!("{} {VEHICLE} {}", STRATEGY.name(), PREDICTOR.name()),
+            ego: input.ego,
+            lead: input.lead.clone(),
+            signals: input.signals.to_vec(),
+            time_limit_s: input.time_limit_s,
+        });
+        self.inner.plan(input)
+    }
+}
+
+/// Every control cycle of the closed loop on `scenario`, labelled.
+fn capture(paths: &Paths, scenario: &str, vehicle: &Vehicle) -> Result<Vec<RecordedCycle>> {
+    let found = manifest::resolve(&paths.scenarios(), scenario)?;
+    let [(id, path)] = found.as_slice() else {
+        bail!(
+            "`{scenario}` names {} scenarios; give one `suite/run`",
+            found.len()
+        );
+    };
+    let sc = manifest::load_scenario(path)?;
+    let mut tap = Tap {
+        inner: STRATEGY
+            .build(&toml::Table::new())
+            .map_err(|e| anyhow!(e))?,
+        scenario: id.clone(),
+        seen: vec![],
+    };
+    let mut pred = PREDICTOR.build(&sc);
+    run_closed_loop(
+        &sc,
+        vehicle,
+        &mut tap,
+        pred.as_mut(),
+        &LoopSettings::default(),
+    );
+    Ok(tap.seen)
+}
+
+/// `count` cycles: an equal share per situation, spread over the scenarios that
+/// have it (round robin) and evenly over each scenario's cycles. Deterministic.
+pub fn select(runs: &[Vec<RecordedCycle>], count: usize) -> Vec<RecordedCycle> {
+    let mut out = vec![];
+    let n_sit = SITUATIONS.len();
+    for (si, sit) in SITUATIONS.iter().enumerate() {
+        let quota = count / n_sit + usize::from(si < count % n_sit);
+        let groups: Vec<Vec<&RecordedCycle>> = runs
+            .iter()
+            .map(|r| r.iter().filter(|c| c.situation == *sit).collect::<Vec<_>>())
+            .filter(|g| !g.is_empty())
+            .collect();
+        // Hand out the quota one per group in turn, skipping exhausted groups.
+        let mut take = vec![0usize; groups.len()];
+        let mut left = quota;
+        while left > 0 && take.iter().zip(&groups).any(|(t, g)| *t < g.len()) {
+            for (t, g) in take.iter_mut().zip(&groups) {
+                if left > 0 && *t < g.len() {
+                    *t += 1;
+                    left -= 1;
+                }
+            }
+        }
+        for (k, g) in take.iter().zip(&groups) {
+            for j in 0..*k {
+                let idx = ((j as f64 + 0.5) * g.len() as f64 / *k as f64) as usize;
+                out.push(g[idx.min(g.len() - 1)].clone());
+            }
+        }
+    }
+    out.sort_by(|a, b| a.id.cmp(&b.id));
+    out
+}
+
+pub struct RecordOptions<'a> {
+    pub out: &'a Path,
+    pub count: usize,
+    pub scenarios: Vec<String>,
+    pub force: bool,
+}
+
+pub fn record(paths: &Paths, o: &RecordOptions<'_>) -> Result<Vec<RecordedCycle>> {
+    let existing: Vec<_> = match std::fs::read_dir(o.out) {
+        Ok(rd) => rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "json"))
+            .collect(),
+        Err(_) => vec![],
+    };
+    if !existing.is_empty() && !o.force {
+        bail!(
+            "{} already holds {} recorded instances; the committed set changes only on purpose: pass --force to replace it (and update the gate baselines)",
+            o.out.display(),
+            existing.len()
+        );
+    }
+    let vehicle = Vehicle::load(&paths.vehicle(VEHICLE))?;
+    let runs: Vec<Vec<RecordedCycle>> = o
+        .scenarios
+        .par_iter()
+        .map(|s| capture(paths, s, &vehicle))
+        .collect::<Result<_>>()?;
+    let picked = select(&runs, o.count);
+    std::fs::create_dir_all(o.out)?;
+    for p in existing {
+        std::fs::remove_file(&p)?;
+    }
+    for rec in &picked {
+        recorded::write(&o.out.join(format!("{}.json", rec.id)), rec)?;
+    }
+    Ok(picked)
+}
