@@ -187,10 +187,10 @@ pub fn gate_cmd(paths: &Paths, c: GateCommand) -> Result<()> {
                 .configs
                 .iter()
                 .zip(&secs)
-                .map(|(c, s)| format!("{} {s:.1} s", c.name))
+                .map(|(c, s)| format!("{} {s:.1}", c.name))
                 .collect();
             println!(
-                "replayed {} instances x {} configs in {wall:.1} s ({})",
+                "replayed {} instances x {} configs in {wall:.1} s wall (solve seconds per config: {})",
                 set.len(),
                 gates.configs.len(),
                 timing.join(", ")

@@ -220,3 +220,24 @@ pub fn compare(max_growth: f64, base: &[InstrRow], now: &[InstrRow]) -> (String,
     }
     (text, pass)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn threshold_and_callgrind_totals() {
+        let r = |n| InstrRow {
+            config: "c".into(),
+            instance: "i".into(),
+            instructions: n,
+        };
+        assert!(compare(0.05, &[r(1000)], &[r(1050)]).1);
+        let (text, pass) = compare(0.05, &[r(1000)], &[r(1051)]);
+        assert!(!pass && text.contains("+5.10%"), "{text}");
+        let p = std::env::temp_dir().join(format!("ecoshift-cg-{}.out", std::process::id()));
+        std::fs::write(&p, "events: Ir\nfn=x\n1 5\nsummary: 1234\ntotals: 1234\n").unwrap();
+        assert_eq!(read_total(&p).unwrap(), 1234);
+        std::fs::remove_file(&p).unwrap();
+    }
+}

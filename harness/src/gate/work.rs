@@ -55,37 +55,49 @@ fn status_success(s: &str) -> bool {
 }
 
 /// Replays the whole set; rows in (config order, instance id) order. Returns the
-/// rows and the wall time per configuration (for people; not compared).
+/// rows and the summed solve time per configuration (for people; not compared).
+/// All (config, instance) pairs share one parallel queue; each solve is
+/// single-threaded and independent, so the counts do not depend on the schedule.
 pub fn run(
     paths: &Paths,
     gates: &GateFile,
     set: &[RecordedCycle],
 ) -> Result<(Vec<WorkRow>, Vec<f64>)> {
-    let mut rows = vec![];
-    let mut secs = vec![];
-    for c in &gates.configs {
-        let veh = Vehicle::load(&paths.vehicle(&c.vehicle))?;
-        let t0 = std::time::Instant::now();
-        let part: Vec<WorkRow> = set
-            .par_iter()
-            .map(|rec| {
-                let mut st = c
-                    .build(false)
-                    .map_err(|e| anyhow!("config `{}`: {e}", c.name))?;
-                let plan = replay(st.as_mut(), rec, &veh, gates.work.time_limit_s);
-                Ok(WorkRow {
-                    instance: rec.id.clone(),
-                    config: c.name.clone(),
-                    status: plan.status.as_str().to_owned(),
-                    nodes: plan.stats.nodes,
-                    relaxations: plan.stats.relaxations,
-                    iterations: plan.stats.iterations,
-                    objective: plan.stats.objective,
-                })
-            })
-            .collect::<Result<_>>()?;
-        secs.push(t0.elapsed().as_secs_f64());
-        rows.extend(part);
+    let vehicles: Vec<Vehicle> = gates
+        .configs
+        .iter()
+        .map(|c| Vehicle::load(&paths.vehicle(&c.vehicle)))
+        .collect::<Result<_, _>>()?;
+    let jobs: Vec<(usize, &RecordedCycle)> = (0..gates.configs.len())
+        .flat_map(|ci| set.iter().map(move |r| (ci, r)))
+        .collect();
+    let done: Vec<(usize, WorkRow, f64)> = jobs
+        .par_iter()
+        .map(|&(ci, rec)| {
+            let c = &gates.configs[ci];
+            let mut st = c
+                .build(false)
+                .map_err(|e| anyhow!("config `{}`: {e}", c.name))?;
+            let t0 = std::time::Instant::now();
+            let plan = replay(st.as_mut(), rec, &vehicles[ci], gates.work.time_limit_s);
+            let secs = t0.elapsed().as_secs_f64();
+            let row = WorkRow {
+                instance: rec.id.clone(),
+                config: c.name.clone(),
+                status: plan.status.as_str().to_owned(),
+                nodes: plan.stats.nodes,
+                relaxations: plan.stats.relaxations,
+                iterations: plan.stats.iterations,
+                objective: plan.stats.objective,
+            };
+            Ok((ci, row, secs))
+        })
+        .collect::<Result<_>>()?;
+    let mut secs = vec![0.0; gates.configs.len()];
+    let mut rows = Vec::with_capacity(done.len());
+    for (ci, row, s) in done {
+        secs[ci] += s;
+        rows.push(row);
     }
     Ok((rows, secs))
 }
@@ -279,4 +291,97 @@ fn per_instance_diff(cfg: &str, pairs: &[(&WorkRow, &WorkRow)]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gates() -> GateFile {
+        toml::from_str(
+            r#"
+            [work]
+            instances = "i"
+            baseline = "b.csv"
+            max_total_growth = 0.10
+            objective_rel_tol = 1e-6
+            time_limit_s = 1e9
+            [instructions]
+            baseline = "x.csv"
+            max_growth = 0.05
+            instances = []
+            [[config]]
+            name = "m"
+            strategy = "miqp"
+            vehicle = "three-speed"
+            "#,
+        )
+        .unwrap()
+    }
+    fn row(inst: &str, nodes: u64, status: &str, obj: Option<f64>) -> WorkRow {
+        WorkRow {
+            instance: inst.into(),
+            config: "m".into(),
+            status: status.into(),
+            nodes,
+            relaxations: nodes + 1,
+            iterations: 10 * nodes,
+            objective: obj,
+        }
+    }
+
+    #[test]
+    fn passes_within_thresholds_and_fails_beyond_each() {
+        let g = gates();
+        let base = vec![
+            row("a", 10, "optimal", Some(5.0)),
+            row("b", 10, "optimal", Some(-3.0)),
+        ];
+        // +10 % total nodes (20 -> 22) and a better objective pass.
+        let ok = vec![
+            row("a", 12, "optimal", Some(4.0)),
+            row("b", 10, "optimal", Some(-3.0)),
+        ];
+        assert!(compare(&g, &base, &ok).pass);
+        // +15 %: fails and shows the instance that grew.
+        let grown = vec![
+            row("a", 13, "optimal", Some(5.0)),
+            row("b", 10, "optimal", Some(-3.0)),
+        ];
+        let v = compare(&g, &base, &grown);
+        assert!(!v.pass);
+        assert!(v.text.contains("total nodes 20 -> 23"), "{}", v.text);
+        assert!(
+            v.text.contains("a ") && v.text.contains("+30.0%"),
+            "{}",
+            v.text
+        );
+        // A worse objective beyond 1e-6 relative fails.
+        let worse = vec![
+            row("a", 10, "optimal", Some(5.0 + 1e-4)),
+            row("b", 10, "optimal", Some(-3.0)),
+        ];
+        assert!(!compare(&g, &base, &worse).pass);
+        // Success -> failure fails; a missing instance fails.
+        let lost = vec![
+            row("a", 10, "numerical-failure", Some(5.0)),
+            row("b", 10, "optimal", Some(-3.0)),
+        ];
+        assert!(compare(&g, &base, &lost)
+            .text
+            .contains("status optimal -> numerical-failure"));
+        assert!(!compare(&g, &base, &base[..1]).pass);
+    }
+
+    #[test]
+    fn csv_round_trips() {
+        let p = std::env::temp_dir().join(format!("ecoshift-work-{}.csv", std::process::id()));
+        let rows = vec![
+            row("a", 3, "time-limit", None),
+            row("b", 1, "optimal", Some(-0.1)),
+        ];
+        write_csv(&p, &rows).unwrap();
+        assert_eq!(read_csv(&p).unwrap(), rows);
+        std::fs::remove_file(&p).unwrap();
+    }
 }

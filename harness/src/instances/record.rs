@@ -162,3 +162,59 @@ pub fn record(paths: &Paths, o: &RecordOptions<'_>) -> Result<Vec<RecordedCycle>
     }
     Ok(picked)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ecoshift_models::plant::EgoState;
+    use ecoshift_models::prediction::LeadPrediction;
+
+    fn rec(scenario: &str, cycle: usize, situation: &str) -> RecordedCycle {
+        RecordedCycle {
+            format_version: FORMAT_VERSION,
+            id: format!("{scenario}-c{cycle:04}"),
+            scenario: scenario.into(),
+            cycle,
+            situation: situation.into(),
+            captured_with: "t".into(),
+            ego: EgoState {
+                time_s: cycle as f64,
+                pos_m: 0.0,
+                speed_m_s: 1.0,
+                accel_m_s2: 0.0,
+                soc: 0.8,
+                gear: 0,
+            },
+            lead: LeadPrediction {
+                t0_s: 0.0,
+                dt_s: 0.2,
+                pos_m: vec![10.0, 10.0],
+                speed_m_s: vec![0.0, 0.0],
+                sigma_pos_m: vec![0.0, 0.0],
+                source: "t".into(),
+            },
+            signals: vec![],
+            time_limit_s: 1.0,
+        }
+    }
+
+    #[test]
+    fn selection_covers_situations_and_scenarios_deterministically() {
+        // Scenario a: 20 cruise cycles and 2 stops; scenario b: 10 cruise cycles.
+        let a: Vec<_> = (0..22)
+            .map(|i| rec("a", i, if i < 2 { "stop" } else { "cruise" }))
+            .collect();
+        let b: Vec<_> = (0..10).map(|i| rec("b", i, "cruise")).collect();
+        let runs = vec![a, b];
+        let picked = select(&runs, 12);
+        assert_eq!(picked, select(&runs, 12));
+        let n = |s: &str| picked.iter().filter(|r| r.situation == s).count();
+        // Quota 2 per situation; only stop and cruise exist here.
+        assert_eq!((n("stop"), n("cruise")), (2, 2));
+        // The cruise picks come one from each scenario.
+        assert!(picked.iter().any(|r| r.scenario == "b"));
+        let mut ids: Vec<_> = picked.iter().map(|r| r.id.clone()).collect();
+        ids.dedup();
+        assert_eq!(ids.len(), picked.len());
+    }
+}
