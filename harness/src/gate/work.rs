@@ -161,7 +161,7 @@ pub fn compare(gates: &GateFile, base: &[WorkRow], now: &[WorkRow]) -> Verdict {
         "nodes base->now",
         "relaxations base->now",
         "iterations base->now",
-        "status"
+        "succeeded"
     );
     let configs: Vec<&str> = gates.configs.iter().map(|c| c.name.as_str()).collect();
     for cfg in &configs {
@@ -223,7 +223,7 @@ pub fn compare(gates: &GateFile, base: &[WorkRow], now: &[WorkRow]) -> Verdict {
         }
         let ok = pairs.iter().filter(|(_, y)| y.success()).count();
         text += &format!(
-            "{:<24} {:>5} {:>22} {:>24} {:>24}  {ok}/{} ok\n",
+            "{:<24} {:>5} {:>22} {:>24} {:>24}  {ok}/{}\n",
             cfg,
             pairs.len(),
             cells[0],
@@ -239,8 +239,12 @@ pub fn compare(gates: &GateFile, base: &[WorkRow], now: &[WorkRow]) -> Verdict {
     let pass = failures.is_empty();
     if !pass {
         text += &format!("\nFAIL: {} problem(s)\n", failures.len());
-        for f in &failures {
+        const LISTED: usize = 40;
+        for f in failures.iter().take(LISTED) {
             text += &format!("  {f}\n");
+        }
+        if failures.len() > LISTED {
+            text += &format!("  ... and {} more\n", failures.len() - LISTED);
         }
         text += "If the change is intended, update the baseline: cargo run --release -- gate work --update\n";
     } else {
@@ -253,42 +257,42 @@ pub fn compare(gates: &GateFile, base: &[WorkRow], now: &[WorkRow]) -> Verdict {
     Verdict { text, pass }
 }
 
-/// The instances whose counters changed most, for a configuration over threshold.
+/// Per counter, the instances whose count changed most (for a configuration
+/// over threshold): instance, config, counter, baseline, now, change.
 fn per_instance_diff(cfg: &str, pairs: &[(&WorkRow, &WorkRow)]) -> String {
-    let mut lines: Vec<(u64, String)> = vec![];
-    for (x, y) in pairs {
-        for c in COUNTERS {
-            let (a, b) = (x.counter(c), y.counter(c));
-            if a != b {
-                lines.push((
-                    a.abs_diff(b),
-                    format!(
-                        "    {:<28} {:<22} {:<12} {:>10} {:>10} {:>8}\n",
-                        x.instance,
-                        cfg,
-                        c,
-                        a,
-                        b,
-                        pct(a as f64, b as f64)
-                    ),
-                ));
-            }
-        }
-    }
-    lines.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-    let shown = lines.len().min(30);
+    const SHOWN: usize = 8;
     let mut s = format!(
-        "    {:<28} {:<22} {:<12} {:>10} {:>10} {:>8}\n",
+        "    {:<28} {:<24} {:<12} {:>10} {:>10} {:>9}\n",
         "instance", "config", "counter", "baseline", "now", "change"
     );
-    for (_, l) in &lines[..shown] {
-        s += l;
-    }
-    if lines.len() > shown {
-        s += &format!(
-            "    ... and {} more changed counters\n",
-            lines.len() - shown
-        );
+    for c in COUNTERS {
+        let mut changed: Vec<(&WorkRow, &WorkRow)> = pairs
+            .iter()
+            .filter(|(x, y)| x.counter(c) != y.counter(c))
+            .copied()
+            .collect();
+        changed.sort_by(|a, b| {
+            let d = |(x, y): &(&WorkRow, &WorkRow)| y.counter(c) as i64 - x.counter(c) as i64;
+            d(b).cmp(&d(a)).then(a.0.instance.cmp(&b.0.instance))
+        });
+        for (x, y) in changed.iter().take(SHOWN) {
+            let (a, b) = (x.counter(c), y.counter(c));
+            s += &format!(
+                "    {:<28} {:<24} {:<12} {:>10} {:>10} {:>9}\n",
+                x.instance,
+                cfg,
+                c,
+                a,
+                b,
+                pct(a as f64, b as f64)
+            );
+        }
+        if changed.len() > SHOWN {
+            s += &format!(
+                "    ... {} more instances with changed {c}\n",
+                changed.len() - SHOWN
+            );
+        }
     }
     s
 }
