@@ -108,9 +108,6 @@ pub fn paper_vs_ecoshift(data: &ReportData) -> String {
     let eco = ["miqp", "enum", "relaxed-nmpc"]
         .into_iter()
         .find(|s| suite_intensity(data, "paper-sumo", s, "three-speed").is_some());
-    let cell = |v: Option<(f64, usize)>, fmt: &dyn Fn(f64) -> String| {
-        v.map_or("not run".to_owned(), |(x, _)| fmt(x))
-    };
     let matched =
         |suite: &str, eco: Option<&str>| -> (Option<(f64, usize)>, Option<(f64, usize)>) {
             let Some(e) = eco else {
@@ -138,12 +135,15 @@ pub fn paper_vs_ecoshift(data: &ReportData) -> String {
     let _ = writeln!(
         md,
         "| SUMO: 1-speed `nmpc` Wh/km | 203.6 | {} | {motor} |",
-        cell(sumo1, &|x| format!("{x:.1}"))
+        sumo1.map_or("not run".to_owned(), |(x, n)| format!("{x:.1} ({n} runs)"))
     );
     let _ = writeln!(
         md,
         "| SUMO: 3-speed eco MPC Wh/km | 179.1 | {} | {motor} |",
-        cell(sumo3, &|x| format!("{x:.1} ({})", eco.unwrap_or("-")))
+        sumo3.map_or("not run".to_owned(), |(x, n)| format!(
+            "{x:.1} ({}, {n} runs)",
+            eco.unwrap_or("-")
+        ))
     );
     let th_eco = ["miqp", "enum", "relaxed-nmpc"]
         .into_iter()
@@ -154,7 +154,7 @@ pub fn paper_vs_ecoshift(data: &ReportData) -> String {
         .rows
         .iter()
         .filter(|r| {
-            r.ok && r.strategy == "miqp" && r.vehicle == "three-speed" && r.suite == "paper-sumo"
+            r.ok && label(r) == "miqp" && r.vehicle == "three-speed" && r.suite == "paper-sumo"
         })
         .map(|r| r.metrics.solve_mean_ms)
         .collect::<Vec<_>>();
