@@ -59,6 +59,8 @@ fn short(r: &RunRow) -> String {
         "3sp"
     } else if r.vehicle == "single-speed" {
         "1sp"
+    } else if r.vehicle == "three-speed-eta93" {
+        "3sp-eta93"
     } else {
         &r.vehicle
     };
@@ -93,7 +95,10 @@ fn energy_bars(data: &ReportData, dir: &Path) -> Result<Option<String>> {
         })
         .collect();
     let h = 300 * suites.len() as u32;
-    Ok(Some(render!(dir, "energy_bars", (900, h), |root| {
+    // Wide enough that every bar's label fits under it.
+    let most = suites.iter().map(|s| s.1.len()).max().unwrap_or(1) as u32;
+    let w = (110 * most).max(900);
+    Ok(Some(render!(dir, "energy_bars", (w, h), |root| {
         let parts = root.split_evenly((suites.len(), 1));
         for (area, (suite, bars)) in parts.iter().zip(&suites) {
             let ymax = bars.iter().map(|b| b.1).fold(0.0, f64::max) * 1.15;
@@ -120,7 +125,13 @@ fn energy_bars(data: &ReportData, dir: &Path) -> Result<Option<String>> {
                 .draw()
                 .map_err(pe)?;
             for (i, (name, v)) in bars.iter().enumerate() {
-                let col = if name.ends_with("3sp") { BLUE } else { ORANGE };
+                let col = if name.ends_with("/3sp") {
+                    BLUE
+                } else if name.ends_with("/1sp") {
+                    ORANGE
+                } else {
+                    PALETTE[2]
+                };
                 c.draw_series(std::iter::once(Rectangle::new(
                     [(i as f64 - 0.35, 0.0), (i as f64 + 0.35, *v)],
                     col.filled(),
