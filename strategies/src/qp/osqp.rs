@@ -42,6 +42,10 @@ impl OsqpQp {
             .eps_rel(eps)
             .max_iter(opts.max_iter_osqp)
             .polish(opts.osqp_polish)
+            // OSQP's automatic rho-update interval is a fraction of the measured
+            // setup time, which makes iteration counts depend on machine load; a
+            // fixed interval keeps every solve deterministic.
+            .adaptive_rho_interval(Some(25))
             .warm_start(true);
         let p = csc(d.n, d.n, &d.p);
         let a = csc(d.m(), d.n, &d.a);
