@@ -1,3 +1,9 @@
+//! Measurement, not a check: OSQP on a tiny infeasible QP (does its own
+//! infeasibility test fire? our certificate check does), and with `real`, Clarabel
+//! vs OSQP at each tolerance preset on the MIQP root relaxation of a recorded
+//! cycle. `cargo run --release -p ecoshift-strategies --example osqp_probe [real]`
+//! (`ECOSHIFT_OSQP_VERBOSE=1` prints OSQP's iteration log).
+
 use ecoshift_strategies::qp::{QpBackendKind, QpData, QpOptions};
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("real") {
@@ -28,42 +34,18 @@ fn main() {
 }
 
 pub mod real {
-    use ecoshift_models::plant::EgoState;
-    use ecoshift_models::prediction::LeadPrediction;
-    use ecoshift_models::strategy::PlanInput;
+    use ecoshift_models::recorded::read;
     use ecoshift_models::Vehicle;
     use ecoshift_strategies::bnb::{ClarabelBackend, QpRelaxation, RelaxationBackend};
     use ecoshift_strategies::mpc::{build, MpcSettings};
     use ecoshift_strategies::qp::{QpBackendKind, QpOptions, TolerancePreset};
     use std::time::Instant;
+    /// The root relaxation of a recorded following cycle, three-speed vehicle.
     pub fn run() {
         let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
         let veh = Vehicle::load(&root.join("vehicles/three-speed.toml")).unwrap();
-        let n = 50;
-        let lead = LeadPrediction {
-            t0_s: 3.0,
-            dt_s: 0.2,
-            pos_m: (0..=n).map(|k| 130.0 + 10.0 * 0.2 * k as f64).collect(),
-            speed_m_s: vec![10.0; n + 1],
-            sigma_pos_m: (0..=n).map(|k| 0.05 * k as f64).collect(),
-            source: "t".into(),
-        };
-        let input = PlanInput {
-            ego: EgoState {
-                time_s: 3.0,
-                pos_m: 100.0,
-                speed_m_s: 9.0,
-                accel_m_s2: 0.0,
-                soc: 0.7,
-                gear: 1,
-            },
-            lead: &lead,
-            vehicle: &veh,
-            signals: &[],
-            time_limit_s: 1.0,
-            oracle: None,
-        };
-        let mp = build(&input, &MpcSettings::default()).unwrap();
+        let rec = read(&root.join("benches/instances/paper-sumo-run-01-c0056.json")).unwrap();
+        let mp = build(&rec.plan_input(&veh), &MpcSettings::default()).unwrap();
         let p = &mp.problem;
         println!("vars {} rows {}", p.n_vars(), p.rows.len());
         let lb: Vec<f64> = p.vars.iter().map(|v| v.lb).collect();

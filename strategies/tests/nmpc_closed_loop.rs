@@ -133,21 +133,7 @@ fn nan_prediction_gives_a_status_not_a_panic() {
         source: "test".into(),
     };
     lead.pos_m[7] = f64::NAN;
-    let input = PlanInput {
-        ego: EgoState {
-            time_s: 0.0,
-            pos_m: 0.0,
-            speed_m_s: 10.0,
-            accel_m_s2: 0.0,
-            soc: 0.6,
-            gear: 0,
-        },
-        lead: &lead,
-        vehicle: &veh,
-        signals: &[],
-        time_limit_s: 1.0,
-        oracle: None,
-    };
+    let input = start_input(&lead, &veh);
     let mut a: Box<dyn Strategy> = Box::new(Nmpc::default());
     let mut b: Box<dyn Strategy> = Box::new(RelaxedNmpc::new(Default::default()));
     for s in [&mut a, &mut b] {
@@ -158,19 +144,6 @@ fn nan_prediction_gives_a_status_not_a_panic() {
         assert_eq!(p.accel_m_s2.len(), 50);
         assert!(p.accel_m_s2.iter().all(|a| a.is_finite()));
     }
-}
-
-/// Diagnostics: the SQP trace of the first cycle (`--ignored --nocapture`).
-#[test]
-#[ignore]
-fn trace_first_cycle() {
-    let veh = vehicle(&std::env::var("VEH").unwrap_or_else(|_| "single-speed".into()));
-    let sc = constant_lead(40.0, 12.0, 8.0, 20.0);
-    let mut st = NmpcSettings::default();
-    st.sqp.trace = true;
-    let mut s = Nmpc::new(st);
-    let r = closed_loop(&veh, &sc, &mut s, 3.0, 5.0);
-    report("trace", &r);
 }
 
 /// An SQP that may not converge (one iteration allowed) reports `NotConverged`
@@ -205,21 +178,7 @@ fn infeasible_start_is_a_status() {
         sigma_pos_m: vec![0.0; 51],
         source: "test".into(),
     };
-    let input = PlanInput {
-        ego: EgoState {
-            time_s: 0.0,
-            pos_m: 0.0,
-            speed_m_s: 10.0,
-            accel_m_s2: 0.0,
-            soc: 0.6,
-            gear: 0,
-        },
-        lead: &lead,
-        vehicle: &veh,
-        signals: &[],
-        time_limit_s: 1.0,
-        oracle: None,
-    };
+    let input = start_input(&lead, &veh);
     let mut a: Box<dyn Strategy> = Box::new(Nmpc::default());
     let mut b: Box<dyn Strategy> = Box::new(RelaxedNmpc::new(RelaxedNmpcSettings::default()));
     for s in [&mut a, &mut b] {
@@ -238,5 +197,24 @@ fn infeasible_start_is_a_status() {
                 p.accel_m_s2
             );
         }
+    }
+}
+
+/// The plan input at t = 0 with the ego at 0 m, 10 m/s, no signals, 1 s budget.
+fn start_input<'a>(lead: &'a LeadPrediction, veh: &'a Vehicle) -> PlanInput<'a> {
+    PlanInput {
+        ego: EgoState {
+            time_s: 0.0,
+            pos_m: 0.0,
+            speed_m_s: 10.0,
+            accel_m_s2: 0.0,
+            soc: 0.6,
+            gear: 0,
+        },
+        lead,
+        vehicle: veh,
+        signals: &[],
+        time_limit_s: 1.0,
+        oracle: None,
     }
 }

@@ -25,6 +25,8 @@ pub struct ClarabelQp {
     settings: DefaultSettings<f64>,
     data: QpData,
     rows: Vec<ConeRow>,
+    /// The first `n_eq` cone rows are the zero cone (equality rows).
+    n_eq: usize,
     b: Vec<f64>,
 }
 
@@ -107,6 +109,7 @@ impl ClarabelQp {
             settings,
             data: d.clone(),
             rows,
+            n_eq,
             b,
         })
     }
@@ -134,8 +137,7 @@ impl QpBackend for ClarabelQp {
                 ));
             }
         }
-        let n_eq = (0..d.m()).filter(|&i| d.l[i] == d.u[i]).count();
-        rhs(&self.rows, n_eq, l, u, &mut self.b);
+        rhs(&self.rows, self.n_eq, l, u, &mut self.b);
         self.data.l.copy_from_slice(l);
         self.data.u.copy_from_slice(u);
         self.solver
