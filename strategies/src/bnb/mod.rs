@@ -58,8 +58,13 @@ impl Default for BnbSettings {
         BnbSettings {
             rel_gap: 1e-4,
             optimal_gap: 1e-6,
-            int_tol: 1e-5,
-            sos_tol: 1e-5,
+            // 1e-6, not 1e-5: with 1e-5 an incumbent could sit off-integral enough
+            // to lie 4.6e-6 relative below HiGHS's valid lower bound (issue 13).
+            // Must stay above the relaxation backend's widening of fixed bounds
+            // (ClarabelOptions::fix_widen, retry_widen), or members fixed to zero
+            // would count as nonzero.
+            int_tol: 1e-6,
+            sos_tol: 1e-6,
             feas_tol: 1e-5,
             max_nodes: 20_000,
             time_limit_s: f64::INFINITY,

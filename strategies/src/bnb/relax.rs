@@ -64,8 +64,18 @@ pub struct ClarabelOptions {
     pub max_iter: u32,
     /// Half-width of the box that replaces a fixed bound lb == ub.
     pub fix_widen: f64,
-    /// Widening used for one retry when a relaxation fails numerically.
+    /// Widening used for one retry when a relaxation fails numerically. Both
+    /// widenings must stay below the branch-and-bound's `sos_tol` and `int_tol`.
     pub retry_widen: f64,
+    /// Iterative refinement of each KKT solve: at most this many steps (Clarabel's
+    /// default 10). Refinement only polishes the Newton direction; termination is
+    /// still judged on Clarabel's own residuals and duality gap, so the bound of
+    /// the module doc stays valid whatever this is. Measured on 10 recorded
+    /// full-horizon instances (3 nodes each): 0 steps is 1.8x faster, but root
+    /// bounds then move by up to 4e-5 relative, so the default keeps Clarabel's.
+    pub refine_max_iter: u32,
+    /// Stop refining below this relative residual (Clarabel's default 1e-13).
+    pub refine_reltol: f64,
     /// Print Clarabel's iteration log (diagnostics only).
     pub verbose: bool,
 }
@@ -78,7 +88,9 @@ impl Default for ClarabelOptions {
             tol_feas: 1e-7,
             max_iter: 100,
             fix_widen: 1e-7,
-            retry_widen: 1e-5,
+            retry_widen: 5e-7,
+            refine_max_iter: 10,
+            refine_reltol: 1e-13,
             verbose: false,
         }
     }
@@ -178,6 +190,8 @@ impl ClarabelBackend {
             .tol_gap_abs(opts.tol_gap_abs)
             .tol_gap_rel(opts.tol_gap_rel)
             .tol_feas(opts.tol_feas)
+            .iterative_refinement_max_iter(opts.refine_max_iter)
+            .iterative_refinement_reltol(opts.refine_reltol)
             .build()
             .map_err(|e| format!("clarabel settings: {e:?}"))?;
         let solver = DefaultSolver::new(&pm, &p.c, &a, &b, &cones, settings.clone())

@@ -93,7 +93,25 @@ pub struct Formulation {
 }
 
 impl Formulation {
-    /// The paper's structure with tight big-M and η on the correct side (default).
+    /// The default: tight big-M gears, the cutoff on the v² set λ, η on the
+    /// correct side, McCormick over (v, F_r). Measured against [`Self::paper`] on
+    /// recorded full-horizon instances (`examples/miqp_probe.rs`) and in closed loop
+    /// (`experiments/realtime.toml`): the root relaxation gap to the incumbent
+    /// falls from 1–20 % to 0.1–3 %, the McCormick gap p50 from 47 to 31 kW, and
+    /// the three-speed plant energy from 158 to 126 Wh/km (nmpc in gear 2: 131).
+    /// Both changes keep the MIQP's integer-feasible set: the shared cutoff
+    /// represents the same v on the same breakpoints, and v·F_r equals w_m·T_m in
+    /// every gear; only the relaxation changes (and loses a third of its variables).
+    pub fn speed_force() -> Self {
+        Formulation {
+            cutoff: CutoffForm::SharedSos2,
+            mccormick: McCormickForm::SpeedForce,
+            ..Self::paper()
+        }
+    }
+    /// The paper's structure with tight big-M and η on the correct side: McCormick
+    /// over the motor's (w, T) box and the cutoff's own SOS2 set (the default until
+    /// the real-time work; named preset `paper-structure`).
     pub fn paper() -> Self {
         Formulation {
             gear: GearForm::BigM,
@@ -103,7 +121,8 @@ impl Formulation {
             mccormick: McCormickForm::MotorBox,
         }
     }
-    /// The paper as written, including its P_drv/η for regeneration and its big-M.
+    /// The paper as written, including its P_drv/η for regeneration, its big-M,
+    /// its McCormick box over (w, T) and the cutoff's own SOS2 set.
     pub fn paper_literal() -> Self {
         Formulation {
             big_m: BigMRule::Paper,
@@ -111,7 +130,7 @@ impl Formulation {
             ..Self::paper()
         }
     }
-    /// A short name for results tables, e.g. `tight-m/cutoff-sos2/eta-split/mc-wt`.
+    /// A short name for results tables, e.g. `tight-m/cutoff-shared/eta-split/mc-vf`.
     pub fn label(&self) -> String {
         let big_m = match (self.gear, self.big_m) {
             (GearForm::Hull, _) => "hull",
@@ -138,7 +157,7 @@ impl Formulation {
 
 impl Default for Formulation {
     fn default() -> Self {
-        Self::paper()
+        Self::speed_force()
     }
 }
 
@@ -190,6 +209,11 @@ pub struct MpcSettings {
     pub warm_start: bool,
     /// Start a dive from every constant-gear schedule.
     pub fixed_gear_starts: bool,
+    /// With a previous plan to warm-start from, still dive from every constant
+    /// gear (true) or only from the engaged one (false, the default: each dive is a
+    /// relaxation or two, ~40 ms each on the full horizon, and the shifted previous
+    /// schedule is almost always the better start).
+    pub fixed_gear_starts_when_warm: bool,
     /// Plan period applied by the closed loop [s] (the shift of the warm start).
     pub shift_s: f64,
 }
@@ -219,6 +243,7 @@ impl Default for MpcSettings {
             qp: QpOptions::default(),
             warm_start: true,
             fixed_gear_starts: true,
+            fixed_gear_starts_when_warm: false,
             shift_s: 1.0,
         }
     }
@@ -304,5 +329,5 @@ setters!(horizon_s: f64, dt_s: f64, w0: f64, w1: f64, w2: f64, w_max: f64, w_min
     w_terminal_speed: f64, beta: f64, d_min_m: f64, d_max_m: f64, d_max_headway_s: f64,
     h_min_s: f64, n_breakpoints: usize, slack_cap_m: Option<f64>, formulation: Formulation,
     bnb: BnbSettings, clarabel: ClarabelOptions, relaxation_backend: QpBackendKind,
-    qp: QpOptions, warm_start: bool, fixed_gear_starts: bool,
+    qp: QpOptions, warm_start: bool, fixed_gear_starts: bool, fixed_gear_starts_when_warm: bool,
     shift_s: f64);

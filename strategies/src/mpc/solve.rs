@@ -48,15 +48,19 @@ pub fn warm_starts(
     if l.n_gears <= 1 {
         return starts;
     }
+    let mut warm = false;
     if s.warm_start {
         if let Some(p) = prev {
             starts.push(l.gear_restriction(&p.shifted(mp.data.t0_s)));
+            warm = true;
         }
     }
     if s.fixed_gear_starts {
         // The engaged gear first: the cheapest plan often keeps it.
         let cur = mp.data.gear.min(l.n_gears - 1);
-        let order = std::iter::once(cur).chain((0..l.n_gears).filter(|&g| g != cur));
+        let others = (0..l.n_gears).filter(|&g| g != cur);
+        let all = !warm || s.fixed_gear_starts_when_warm;
+        let order = std::iter::once(cur).chain(others.filter(|_| all));
         for g in order {
             if l.admissible.iter().all(|a| a[g]) {
                 starts.push(l.gear_restriction(&vec![g; l.n]));
