@@ -34,12 +34,19 @@ fn main() {
             json => serde_json::from_str(json).expect("a formulation as JSON"),
         };
     }
-    // Diagnostics knobs: PROBE_NODES (node limit), PROBE_REFINE (max refinement steps).
+    // Diagnostics knobs: PROBE_NODES (node limit), PROBE_DIVE_ROUNDS, PROBE_REFINE
+    // (max refinement steps).
     if let Some(n) = std::env::var("PROBE_NODES")
         .ok()
         .and_then(|v| v.parse().ok())
     {
         settings.bnb.max_nodes = n;
+    }
+    if let Some(n) = std::env::var("PROBE_DIVE_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        settings.bnb.dive_rounds = n;
     }
     if let Some(n) = std::env::var("PROBE_REFINE")
         .ok()

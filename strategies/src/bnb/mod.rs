@@ -69,7 +69,11 @@ impl Default for BnbSettings {
             max_nodes: 20_000,
             time_limit_s: f64::INFINITY,
             node_selection: NodeSelection::DepthThenBest,
-            dive_rounds: 1,
+            // 3, not 1: with the (v, F_r) McCormick the relaxation's optimal face
+            // is degenerate in λ, so one rounding leaves some SOS2 sets spread;
+            // on 22 recorded single-speed cycles (1 s) proven optimal 9 -> 14,
+            // p50 960 -> 159 ms. A dive stops as soon as it is integral.
+            dive_rounds: 3,
             root_dive: true,
         }
     }
