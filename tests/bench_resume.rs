@@ -28,6 +28,7 @@ fn opts(rerun: bool) -> BenchOptions {
         rerun,
         jobs: 2,
         progress: false,
+        shard: None,
     }
 }
 

@@ -23,6 +23,17 @@ pub struct BenchArgs {
     /// Skip writing the report.
     #[arg(long)]
     pub no_report: bool,
+    /// Run only shard K of N (1-based: K = 1..=N) of the runs; writes runs/<key>/
+    /// only, never the gathered tables or the report (use --gather afterwards).
+    #[arg(long, value_name = "K/N", value_parser = crate::shard::parse_shard, conflicts_with = "gather")]
+    pub shard: Option<crate::shard::Shard>,
+    /// Run nothing: gather the existing runs into runs.*/cycles.* and write the
+    /// report. Fails, naming the missing runs, unless every run has results.
+    #[arg(long)]
+    pub gather: bool,
+    /// With --gather: gather and report even when runs are missing (still listed).
+    #[arg(long, requires = "gather")]
+    pub allow_partial: bool,
 }
 
 pub fn bench(paths: &Paths, a: BenchArgs) -> Result<()> {
@@ -32,30 +43,51 @@ pub fn bench(paths: &Paths, a: BenchArgs) -> Result<()> {
         a.experiment
     };
     let exp = Experiment::load(&paths.experiment(&name))?;
-    let jobs = a.jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    let s = run_experiment(
-        &exp,
-        paths,
-        &BenchOptions {
-            rerun: a.rerun,
-            jobs,
-            progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
-        },
-    )?;
-    println!(
-        "bench {}: {} runs ({} resumed, {} run, {} failed) in {:.1} s -> {}",
-        exp.name,
-        s.total,
-        s.skipped,
-        s.ran,
-        s.failed,
-        s.wall_s,
-        paths.results(&exp.name).display()
-    );
+    if a.gather {
+        let g = crate::runner::gather_experiment(&exp, paths, a.allow_partial)?;
+        println!(
+            "gather {}: {} of {} runs -> {}",
+            exp.name,
+            g.total - g.missing.len(),
+            g.total,
+            paths.results(&exp.name).display()
+        );
+    } else {
+        let jobs = a.jobs.unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        });
+        let s = run_experiment(
+            &exp,
+            paths,
+            &BenchOptions {
+                rerun: a.rerun,
+                jobs,
+                progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+                shard: a.shard,
+            },
+        )?;
+        let which = a.shard.map_or(String::new(), |k| format!(" shard {k}"));
+        println!(
+            "bench {}{which}: {} runs ({} resumed, {} run, {} failed) in {:.1} s -> {}",
+            exp.name,
+            s.total,
+            s.skipped,
+            s.ran,
+            s.failed,
+            s.wall_s,
+            paths.results(&exp.name).display()
+        );
+        if a.shard.is_some() {
+            println!(
+                "shard {}: not gathered; run `bench {} --gather` when every shard is done",
+                a.shard.map(|k| k.to_string()).unwrap_or_default(),
+                exp.name
+            );
+            return Ok(());
+        }
+    }
     if !a.no_report {
         crate::report::write_report(paths, &exp.name)?;
         println!(
@@ -455,4 +487,208 @@ pub fn prediction(paths: &Paths, c: PredictionCommand) -> Result<()> {
             Ok(())
         }
     }
+}
+
+#[derive(Args)]
+pub struct SlurmArgs {
+    /// Experiment name (experiments/<name>.toml).
+    pub experiment: String,
+    /// Array tasks = shards (default: min(8, number of runs)).
+    #[arg(long)]
+    pub array: Option<usize>,
+    /// Slurm partition (default: the cluster's default partition).
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit per array task, HH:MM:SS or D-HH:MM:SS (default: 3x the largest
+    /// shard's estimated cost over its CPUs, plus 10 minutes).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// CPUs per array task (= the shard's --jobs).
+    #[arg(long, default_value_t = 1)]
+    pub cpus_per_task: usize,
+    /// Memory per task (sbatch --mem), e.g. 4G.
+    #[arg(long)]
+    pub mem: Option<String>,
+    /// The ecoshift binary the jobs run (default: this one; use the release build).
+    #[arg(long)]
+    pub binary: Option<std::path::PathBuf>,
+    /// Print the scripts and the sbatch commands; write and submit nothing.
+    #[arg(long, conflicts_with = "submit")]
+    pub dry_run: bool,
+    /// Submit with `sbatch --parsable`: the array (only shards with missing runs),
+    /// then the gather job with --dependency=afterok:<array job id>.
+    #[arg(long)]
+    pub submit: bool,
+    /// When the gather job may start: `ok` (afterok, every task succeeded) or
+    /// `any` (afterany: it then fails itself, naming incomplete shards).
+    #[arg(long, value_enum, default_value = "ok")]
+    pub gather_after: GatherAfter,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum GatherAfter {
+    Ok,
+    Any,
+}
+
+pub fn slurm(paths: &Paths, a: SlurmArgs) -> Result<()> {
+    use crate::slurm::{array_list, format_time, sbatch, validate_time, SlurmJob};
+    let exp = Experiment::load(&paths.experiment(&a.experiment))?;
+    let specs = crate::runner::expand(&exp, paths)?;
+    if specs.is_empty() {
+        bail!("experiment `{}` has no runs", exp.name);
+    }
+    let keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
+    let n = a.array.unwrap_or_else(|| specs.len().min(8));
+    if n == 0 {
+        bail!("--array must be at least 1");
+    }
+    if a.cpus_per_task == 0 {
+        bail!("--cpus-per-task must be at least 1");
+    }
+    let costs = crate::runner::estimated_costs(&specs);
+    let items: Vec<(String, f64)> = keys.iter().cloned().zip(costs.iter().copied()).collect();
+    let shard_of = crate::shard::partition(&items, n);
+    let loads = crate::shard::loads(&items, &shard_of, n);
+    let total: f64 = costs.iter().sum();
+    let max_load = loads.iter().copied().fold(0.0, f64::max);
+    let missing: Vec<bool> = keys
+        .iter()
+        .map(|k| {
+            !crate::runner::run_dir(paths, &exp.name, k)
+                .join("summary.json")
+                .is_file()
+        })
+        .collect();
+    let mut todo_shards: Vec<usize> = shard_of
+        .iter()
+        .zip(&missing)
+        .filter(|(_, m)| **m)
+        .map(|(s, _)| *s)
+        .collect();
+    todo_shards.sort_unstable();
+    todo_shards.dedup();
+    let time = match a.time {
+        Some(t) => {
+            validate_time(&t)?;
+            t
+        }
+        None => format_time(3.0 * max_load / a.cpus_per_task as f64 + 600.0),
+    };
+    let binary = match a.binary {
+        Some(b) => b,
+        None => std::env::current_exe()?,
+    };
+    let binary = binary.canonicalize().unwrap_or(binary);
+    let abs = |p: &std::path::Path| p.canonicalize().unwrap_or_else(|_| p.to_owned());
+    let job = SlurmJob {
+        experiment: exp.name.clone(),
+        array: n,
+        partition: a.partition,
+        time,
+        cpus_per_task: a.cpus_per_task,
+        mem: a.mem,
+        binary: binary.clone(),
+        root: abs(&paths.root),
+        out: abs(&paths.out),
+        dir: abs(&paths.out)
+            .join("results")
+            .join(&exp.name)
+            .join("slurm"),
+    };
+    println!(
+        "{}: {} runs, {} without results, in {n} shards; estimated cost {:.0} s in all, largest shard {:.0} s, smallest {:.0} s (scenario duration x strategy weight)",
+        exp.name,
+        specs.len(),
+        missing.iter().filter(|m| **m).count(),
+        total,
+        max_load,
+        loads.iter().copied().fold(f64::INFINITY, f64::min)
+    );
+    if n > specs.len() {
+        println!(
+            "note: {n} shards for {} runs: some shards are empty",
+            specs.len()
+        );
+    }
+    if binary.components().any(|c| c.as_os_str() == "debug") {
+        println!(
+            "note: {} is a debug build; build with `cargo build --release` (or pass --binary)",
+            binary.display()
+        );
+    }
+    let array_arg = if todo_shards.len() == n {
+        None
+    } else {
+        Some(format!("--array={}", array_list(&todo_shards)))
+    };
+    let dep = match a.gather_after {
+        GatherAfter::Ok => "afterok",
+        GatherAfter::Any => "afterany",
+    };
+    let show_cmds = |array_id: &str| {
+        if todo_shards.is_empty() {
+            println!("every run has results: only the gather job is needed");
+            println!("  sbatch --parsable {}", job.gather_script_path().display());
+        } else {
+            println!(
+                "  sbatch --parsable {}{}",
+                array_arg
+                    .as_ref()
+                    .map_or(String::new(), |a| format!("{a} ")),
+                job.array_script_path().display()
+            );
+            println!(
+                "  sbatch --parsable --dependency={dep}:{array_id} --kill-on-invalid-dep=yes {}",
+                job.gather_script_path().display()
+            );
+        }
+    };
+    if a.dry_run {
+        println!(
+            "\n# {} (not written: --dry-run)",
+            job.array_script_path().display()
+        );
+        print!("{}", job.array_script());
+        println!(
+            "\n# {} (not written: --dry-run)",
+            job.gather_script_path().display()
+        );
+        print!("{}", job.gather_script());
+        println!("\nwould submit:");
+        show_cmds("<array job id>");
+        return Ok(());
+    }
+    job.write()?;
+    println!(
+        "wrote {} and {}",
+        job.array_script_path().display(),
+        job.gather_script_path().display()
+    );
+    if !a.submit {
+        println!("submit with `--submit`, or by hand:");
+        show_cmds("<array job id>");
+        return Ok(());
+    }
+    let gather_id = if todo_shards.is_empty() {
+        println!("every run has results: submitting only the gather job");
+        sbatch(&[], &job.gather_script_path())?
+    } else {
+        let args: Vec<String> = array_arg.iter().cloned().collect();
+        let array_id = sbatch(&args, &job.array_script_path())?;
+        println!(
+            "submitted array job {array_id} (shards {} of {n})",
+            array_list(&todo_shards)
+        );
+        sbatch(
+            &[
+                format!("--dependency={dep}:{array_id}"),
+                "--kill-on-invalid-dep=yes".into(),
+            ],
+            &job.gather_script_path(),
+        )?
+    };
+    println!("submitted gather job {gather_id}");
+    println!("logs -> {}", job.logs().display());
+    Ok(())
 }

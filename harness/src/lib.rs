@@ -5,6 +5,7 @@
 //! * [`metrics`]: per-run energy, safety, comfort and solve-time statistics.
 //! * [`registry`]: strategy and predictor names to implementations.
 //! * [`experiment`], [`runner`]: experiments as data, resumable parallel runs.
+//! * [`shard`], [`slurm`]: sharded benches and Slurm job-array scripts.
 //! * [`table`]: polars tables and atomic writers. [`report`]: Markdown + figures.
 //! * [`instances`], [`gate`]: the recorded instance set and the performance gates.
 
@@ -20,5 +21,7 @@ pub mod provenance;
 pub mod registry;
 pub mod report;
 pub mod runner;
+pub mod shard;
 pub mod sim;
+pub mod slurm;
 pub mod table;

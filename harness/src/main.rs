@@ -14,14 +14,19 @@ struct Args {
     /// Repository root holding vehicles/, scenarios/, experiments/ (default: found by walking up from the current directory).
     #[arg(long, global = true, env = "ECOSHIFT_ROOT")]
     root: Option<std::path::PathBuf>,
+    /// Where results/ and reports/ go (default: the repository root).
+    #[arg(long, global = true, env = "ECOSHIFT_OUT")]
+    out: Option<std::path::PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run an experiment's whole matrix (strategies x scenarios x vehicles) into results/<name>/ and write its report into reports/<name>/. `all` runs `paper`.
+    /// Run an experiment's whole matrix (strategies x scenarios x vehicles) into results/<name>/ and write its report into reports/<name>/. `all` runs `paper`. `--shard K/N` runs one shard only, `--gather` gathers the shards.
     Bench(cli::BenchArgs),
+    /// Write (and with --submit, submit) a Slurm job array running an experiment's shards (`bench <exp> --shard K/N`) plus a dependent gather job.
+    Slurm(cli::SlurmArgs),
     /// Run one strategy on one scenario with one vehicle and print its metrics.
     Run(cli::RunArgs),
     /// List, show, validate or generate scenarios.
@@ -71,9 +76,14 @@ fn real_main() -> Result<()> {
         Some(r) => r,
         None => find_root()?,
     };
-    let paths = ecoshift::runner::Paths::new(root);
+    let mut paths = ecoshift::runner::Paths::new(root);
+    if let Some(out) = args.out {
+        std::fs::create_dir_all(&out)?;
+        paths.out = out;
+    }
     match args.command {
         Command::Bench(a) => cli::bench(&paths, a),
+        Command::Slurm(a) => cli::slurm(&paths, a),
         Command::Run(a) => cli::run(&paths, a),
         Command::Scenarios { command } => cli::scenarios(&paths, command),
         Command::FitPower(a) => cli::fit_power(&paths, a),

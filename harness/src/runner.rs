@@ -357,9 +357,10 @@ pub fn read_summaries(paths: &Paths, exp: &str) -> Result<Vec<RunRow>> {
 
 /// Gathers per-run files into the experiment-level tables.
 pub fn gather(paths: &Paths, exp: &str, keys: &[String]) -> Result<()> {
+    let wanted: std::collections::HashSet<&str> = keys.iter().map(String::as_str).collect();
     let rows: Vec<RunRow> = read_summaries(paths, exp)?
         .into_iter()
-        .filter(|r| keys.contains(&r.key))
+        .filter(|r| wanted.contains(r.key.as_str()))
         .collect();
     let dir = paths.results(exp);
     let mut df = rows_to_df(&rows)?;
@@ -391,6 +392,8 @@ pub struct BenchOptions {
     pub rerun: bool,
     pub jobs: usize,
     pub progress: bool,
+    /// Run only this shard's runs and do not gather (see [`crate::shard`]).
+    pub shard: Option<crate::shard::Shard>,
 }
 
 pub struct BenchSummary {
@@ -407,18 +410,30 @@ pub fn run_experiment(
     opts: &BenchOptions,
 ) -> Result<BenchSummary> {
     let t0 = std::time::Instant::now();
-    let specs = expand(exp, paths)?;
-    let keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
+    let mut specs = expand(exp, paths)?;
+    let mut keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
     let dir = paths.results(&exp.name);
     std::fs::create_dir_all(&dir)?;
     crate::table::write_atomic(
         &dir.join("experiment.toml"),
         toml::to_string_pretty(exp)?.as_bytes(),
     )?;
-    write_json(
-        &dir.join("provenance.json"),
-        &crate::provenance::Provenance::collect(&paths.root),
-    )?;
+    let provenance = crate::provenance::Provenance::collect(&paths.root);
+    if let Some(shard) = opts.shard {
+        let mine = shard_of_specs(&specs, &keys, shard.count);
+        let (s, k): (Vec<_>, Vec<_>) = specs
+            .into_iter()
+            .zip(keys)
+            .zip(mine)
+            .filter(|(_, m)| *m == shard.index)
+            .map(|(sk, _)| sk)
+            .unzip();
+        specs = s;
+        keys = k;
+        write_shard_record(paths, &exp.name, shard, &keys, &provenance, None)?;
+    } else {
+        write_json(&dir.join("provenance.json"), &provenance)?;
+    }
     let todo: Vec<&RunSpec> = specs
         .iter()
         .zip(&keys)
@@ -480,12 +495,189 @@ pub fn run_experiment(
     if let Some(e) = write_errors.into_iter().next() {
         return Err(e);
     }
-    gather(paths, &exp.name, &keys)?;
-    Ok(BenchSummary {
+    let summary = BenchSummary {
         total: specs.len(),
         skipped,
         ran: todo.len(),
         failed: failures.into_inner(),
         wall_s: t0.elapsed().as_secs_f64(),
+    };
+    match opts.shard {
+        // A shard never writes the gathered tables: other shards may still be running.
+        Some(shard) => {
+            write_shard_record(paths, &exp.name, shard, &keys, &provenance, Some(&summary))?
+        }
+        None => gather(paths, &exp.name, &keys)?,
+    }
+    Ok(summary)
+}
+
+/// Estimated cost of each run (scenario duration x strategy weight, see
+/// [`crate::shard::strategy_weight`]). Scenarios are loaded once per path.
+pub fn estimated_costs(specs: &[RunSpec]) -> Vec<f64> {
+    let mut durations: BTreeMap<&Path, f64> = BTreeMap::new();
+    specs
+        .iter()
+        .map(|s| {
+            let d = *durations
+                .entry(s.scenario_path.as_path())
+                .or_insert_with(|| {
+                    manifest::load_scenario(&s.scenario_path)
+                        .map(|sc| sc.duration_s())
+                        .unwrap_or(f64::NAN)
+                });
+            crate::shard::estimate_cost(s.strategy.kind.name(), d)
+        })
+        .collect()
+}
+
+/// The 1-based shard of each run (aligned with `specs`) for `count` shards.
+pub fn shard_of_specs(specs: &[RunSpec], keys: &[String], count: usize) -> Vec<usize> {
+    let items: Vec<(String, f64)> = keys.iter().cloned().zip(estimated_costs(specs)).collect();
+    crate::shard::partition(&items, count)
+}
+
+/// `results/<exp>/shards/<K>-of-<N>.json`: which keys a shard owns, where it ran,
+/// and (once finished) its counts. Read by the gather to name incomplete shards.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ShardRecord {
+    pub shard: String,
+    pub keys: Vec<String>,
+    pub host: String,
+    pub slurm_job: String,
+    pub finished: bool,
+    pub ran: usize,
+    pub resumed: usize,
+    pub failed: usize,
+    pub wall_s: f64,
+    pub provenance: crate::provenance::Provenance,
+}
+
+fn shard_record_path(paths: &Paths, exp: &str, shard: crate::shard::Shard) -> PathBuf {
+    paths
+        .results(exp)
+        .join("shards")
+        .join(format!("{}-of-{}.json", shard.index, shard.count))
+}
+
+fn write_shard_record(
+    paths: &Paths,
+    exp: &str,
+    shard: crate::shard::Shard,
+    keys: &[String],
+    provenance: &crate::provenance::Provenance,
+    done: Option<&BenchSummary>,
+) -> Result<()> {
+    let job = match (
+        std::env::var("SLURM_ARRAY_JOB_ID"),
+        std::env::var("SLURM_ARRAY_TASK_ID"),
+    ) {
+        (Ok(j), Ok(t)) => format!("{j}_{t}"),
+        _ => std::env::var("SLURM_JOB_ID").unwrap_or_default(),
+    };
+    let rec = ShardRecord {
+        shard: shard.to_string(),
+        keys: keys.to_vec(),
+        host: crate::table::hostname(),
+        slurm_job: job,
+        finished: done.is_some(),
+        ran: done.map_or(0, |d| d.ran),
+        resumed: done.map_or(0, |d| d.skipped),
+        failed: done.map_or(0, |d| d.failed),
+        wall_s: done.map_or(0.0, |d| d.wall_s),
+        provenance: provenance.clone(),
+    };
+    write_json(&shard_record_path(paths, exp, shard), &rec)
+}
+
+/// Shard records found under `results/<exp>/shards/`.
+pub fn read_shard_records(paths: &Paths, exp: &str) -> Vec<ShardRecord> {
+    let mut out: Vec<ShardRecord> = std::fs::read_dir(paths.results(exp).join("shards"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .filter_map(|e| std::fs::read_to_string(e.path()).ok())
+        .filter_map(|t| serde_json::from_str(&t).ok())
+        .collect();
+    out.sort_by(|a, b| a.shard.cmp(&b.shard));
+    out
+}
+
+/// Which of an experiment's runs have no `summary.json` yet.
+pub fn missing_runs(exp: &Experiment, paths: &Paths) -> Result<(Vec<String>, Vec<String>)> {
+    let specs = expand(exp, paths)?;
+    let keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
+    let missing = keys
+        .iter()
+        .filter(|k| !run_dir(paths, &exp.name, k).join("summary.json").is_file())
+        .cloned()
+        .collect();
+    Ok((keys, missing))
+}
+
+#[derive(Debug)]
+pub struct GatherSummary {
+    pub total: usize,
+    pub missing: Vec<String>,
+}
+
+/// Gathers the runs that exist into `runs.*` / `cycles.*` (and `provenance.json`).
+/// With runs missing it fails, naming them (and their shards, where shard records
+/// exist), unless `allow_partial`.
+pub fn gather_experiment(
+    exp: &Experiment,
+    paths: &Paths,
+    allow_partial: bool,
+) -> Result<GatherSummary> {
+    let (keys, missing) = missing_runs(exp, paths)?;
+    if !missing.is_empty() {
+        let mut msg = format!(
+            "{}: {} of {} runs have no results (no runs/<key>/summary.json):",
+            exp.name,
+            missing.len(),
+            keys.len()
+        );
+        let records = read_shard_records(paths, &exp.name);
+        for k in &missing {
+            let owners: Vec<String> = records
+                .iter()
+                .filter(|r| r.keys.contains(k))
+                .map(|r| {
+                    let state = if r.finished {
+                        "finished"
+                    } else {
+                        "did not finish"
+                    };
+                    let job = if r.slurm_job.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", job {}", r.slurm_job)
+                    };
+                    format!("shard {} ({state} on {}{job})", r.shard, r.host)
+                })
+                .collect();
+            msg.push_str(&format!("\n  {k}"));
+            if !owners.is_empty() {
+                msg.push_str(&format!("  [{}]", owners.join("; ")));
+            }
+        }
+        if !allow_partial {
+            anyhow::bail!(
+                "{msg}\nrerun the missing shards (resume by key), or gather with --allow-partial"
+            );
+        }
+        eprintln!("warning: {msg}\ngathering the rest (--allow-partial)");
+    }
+    let dir = paths.results(&exp.name);
+    std::fs::create_dir_all(&dir)?;
+    write_json(
+        &dir.join("provenance.json"),
+        &crate::provenance::Provenance::collect(&paths.root),
+    )?;
+    gather(paths, &exp.name, &keys)?;
+    Ok(GatherSummary {
+        total: keys.len(),
+        missing,
     })
 }

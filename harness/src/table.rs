@@ -61,12 +61,26 @@ pub fn rows_to_df<T: Serialize>(rows: &[T]) -> Result<DataFrame> {
     Ok(DataFrame::new(cols)?)
 }
 
+/// This machine's host name (for shard records and temporary names).
+pub fn hostname() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .map(|s| s.trim().to_owned())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "unknown-host".into())
+}
+
+/// A temporary name next to `path`, unique across processes and hosts (shards on
+/// different nodes can share a filesystem and a process id) and across threads.
 fn tmp_path(path: &Path) -> std::path::PathBuf {
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())
         .unwrap_or_default();
-    name.push(format!(".{}.tmp", std::process::id()));
+    name.push(format!(".{}.{}.{n}.tmp", hostname(), std::process::id()));
     path.with_file_name(name)
 }
 
