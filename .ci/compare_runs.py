@@ -24,6 +24,12 @@ def load(path, drop):
 
 
 def main(a, b):
+    import os
+    for d in (a, b):
+        for name in TIMING:
+            if not os.path.isfile(f"{d}/{name}"):
+                print(f"MISMATCH: {d}/{name} does not exist (not gathered?)")
+                return 1
     bad = 0
     for name, drop in TIMING.items():
         ca, ra, dropped = load(f"{a}/{name}", drop)
