@@ -7,7 +7,11 @@
 //!   so an interrupted bench loses only the runs in flight;
 //! * `runs.parquet` / `runs.csv` and `cycles.parquet` / `cycles.csv`, gathered
 //!   from the per-run files after every bench;
-//! * `experiment.toml` (the exact configuration) and `provenance.json`.
+//! * `experiment.toml` (the exact configuration) and `provenance.json`;
+//! * with `--shard K/N` ([`crate::shard`]), only that shard's `runs/<key>/` and
+//!   `shards/<K>-of-<N>.json` (its keys, host, job, whether it finished): the
+//!   gathered tables come from [`gather_experiment`] (`bench --gather`), which
+//!   refuses to gather with runs missing unless told to.
 //!
 //! Each run is single-threaded inside, so solve times stay comparable; runs are
 //! spread over a rayon pool (`--jobs`).
