@@ -19,7 +19,8 @@ apt-get install -y --no-install-recommends slurm-wlm munge >/dev/null \
   || { apt-get update >/dev/null && apt-get install -y --no-install-recommends slurm-wlm munge >/dev/null; }
 
 cargo build --release -p ecoshift
-cargo test --release -p ecoshift --lib --no-run 2>/dev/null
+# The unit test below in the test profile of `cargo test` (which .ci/run has just built).
+cargo test -p ecoshift --lib --no-run 2>/dev/null
 bin="${CARGO_TARGET_DIR:-$repo/target}/release/ecoshift"
 t_start=$(date +%s)
 
@@ -96,7 +97,7 @@ sinfo
 
 echo "== sbatch --test-only (harness unit test, then the generated scripts)"
 ECOSHIFT_REQUIRE_SLURM=1 ECOSHIFT_SLURM_PARTITION=ci \
-  cargo test --release -q -p ecoshift --lib slurm::tests::generated_scripts_pass_sbatch_test_only \
+  cargo test -q -p ecoshift --lib slurm::tests::generated_scripts_pass_sbatch_test_only \
   -- --nocapture 2>&1 | grep -E "test-only|test result" || fail "unit test"
 
 # Waits (bounded) until none of the given jobs is pending or running.
