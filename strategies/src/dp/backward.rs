@@ -144,6 +144,19 @@ impl Values {
         settings: &DpSettings,
         memory_budget_bytes: usize,
     ) -> Values {
+        let terminal = terminal_stage(grid, settings);
+        Self::solve_from(grid, tr, settings, memory_budget_bytes, terminal)
+    }
+
+    /// The same recursion from given terminal values (e.g. [`terminal_stage`] plus
+    /// a price on the final position, as `dp-mpc` uses).
+    pub fn solve_from(
+        grid: &Grid,
+        tr: &Transitions,
+        settings: &DpSettings,
+        memory_budget_bytes: usize,
+        terminal: Vec<f32>,
+    ) -> Values {
         let n = grid.n_stages;
         let stage_bytes = grid.stage_len() * 4;
         let every = if (n + 1) * stage_bytes <= memory_budget_bytes {
@@ -152,7 +165,7 @@ impl Values {
             ((n as f64).sqrt().ceil() as usize).max(2)
         };
         let mut kept: Vec<Option<Vec<f32>>> = vec![None; n + 1];
-        let mut next = terminal_stage(grid, settings);
+        let mut next = terminal;
         let mut cur = vec![BIG; grid.stage_len()];
         for k in (0..n).rev() {
             backward_stage(grid, tr, settings.shift_penalty_j, k, &next, &mut cur);

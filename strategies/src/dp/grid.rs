@@ -17,10 +17,107 @@
 //! their speed are infeasible. Grids nest: halving dv halves dx, so the coarse
 //! grid's trajectories are all on the fine grid and the fine optimum is never
 //! higher (the convergence check).
+//!
+//! The lead is a [`LeadPath`]: the true trajectory for the offline `dp`, or a
+//! prediction with its β·σ margin for `dp-mpc` (the band's lower bound is measured
+//! against the prediction less β σ, its upper bound against the prediction plus
+//! β σ, so the band narrows by 2 β σ, never below `min_band_m`). A receding-horizon
+//! grid can also be limited to the speeds reachable from the start
+//! ([`Grid::limit_to_reachable`]), which removes no feasible trajectory.
 
 use super::settings::{DpError, DpSettings};
+use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::scenario::Trajectory;
 use ecoshift_models::Vehicle;
+
+/// The lead a DP grid is built against.
+pub trait LeadPath: Sync {
+    /// The position the lower spacing bound is measured from at time t [m] (for a
+    /// prediction: the predicted position less β σ).
+    fn pos(&self, t: f64) -> f64;
+    /// The (predicted) lead speed at time t [m/s].
+    fn speed(&self, t: f64) -> f64;
+    /// How much narrower the band is at time t [m] (2 β σ for a prediction).
+    fn band_cut(&self, _t: f64) -> f64 {
+        0.0
+    }
+    fn is_empty(&self) -> bool;
+}
+
+impl LeadPath for Trajectory {
+    fn pos(&self, t: f64) -> f64 {
+        self.at(t).0
+    }
+    fn speed(&self, t: f64) -> f64 {
+        self.at(t).1
+    }
+    fn is_empty(&self) -> bool {
+        Trajectory::is_empty(self)
+    }
+}
+
+/// A lead prediction with the MPCs' confidence margin β σ on its position.
+///
+/// The lower confidence bound p - β σ is raised to its running maximum over the
+/// horizon: a lead does not reverse, so its position at t is at least any earlier
+/// lower bound. Without that, a σ that grows faster than a stopped lead moves
+/// (the constant-speed predictor's does) would demand that a stopped ego back up.
+pub struct PredictedLead<'a> {
+    pub prediction: &'a LeadPrediction,
+    pub beta: f64,
+    /// The monotone lower bound at the prediction's samples.
+    lower: Vec<f64>,
+}
+
+impl<'a> PredictedLead<'a> {
+    pub fn new(prediction: &'a LeadPrediction, beta: f64) -> Self {
+        let mut best = f64::NEG_INFINITY;
+        let lower = prediction
+            .pos_m
+            .iter()
+            .zip(&prediction.sigma_pos_m)
+            .map(|(p, s)| {
+                best = best.max(p - beta * s);
+                best
+            })
+            .collect();
+        PredictedLead {
+            prediction,
+            beta,
+            lower,
+        }
+    }
+
+    fn lower_at(&self, t: f64) -> f64 {
+        let p = self.prediction;
+        let n = self.lower.len();
+        if n == 1 {
+            return self.lower[0];
+        }
+        let x = ((t - p.t0_s) / p.dt_s).clamp(0.0, (n - 1) as f64);
+        let i = (x.floor() as usize).min(n - 2);
+        let f = x - i as f64;
+        self.lower[i] + f * (self.lower[i + 1] - self.lower[i])
+    }
+}
+
+impl LeadPath for PredictedLead<'_> {
+    fn pos(&self, t: f64) -> f64 {
+        self.lower_at(t)
+    }
+    fn speed(&self, t: f64) -> f64 {
+        self.prediction.at(t).1
+    }
+    /// The upper bound is measured from p + β σ: the band narrows by
+    /// (p + β σ) - lower (2 β σ unless the lower bound was raised).
+    fn band_cut(&self, t: f64) -> f64 {
+        let (p, _, sigma) = self.prediction.at(t);
+        p + self.beta * sigma - self.lower_at(t)
+    }
+    fn is_empty(&self) -> bool {
+        self.prediction.is_empty()
+    }
+}
 
 #[derive(Debug, Clone)]
 pub struct Grid {
@@ -61,13 +158,17 @@ pub struct Grid {
     pub h_min: f64,
     pub recovery_rate: f64,
     settings_ceiling: (f64, f64, f64),
+    /// Band narrowing at the start of each stage (k = 0..=n_stages) [m].
+    pub band_cut: Vec<f64>,
+    /// Speed nodes allowed at each stage (k = 0..=n_stages), inclusive; all by default.
+    pub speed_range: Vec<(usize, usize)>,
 }
 
 impl Grid {
     pub fn new(
         settings: &DpSettings,
         vehicle: &Vehicle,
-        lead: &Trajectory,
+        lead: &dyn LeadPath,
         t0: f64,
         end_time_s: f64,
         start_pos_m: f64,
@@ -100,17 +201,22 @@ impl Grid {
             });
         }
         let lead_sub: Vec<f64> = (0..=n_stages * substeps)
-            .map(|n| lead.at(t0 + n as f64 * sub_dt).0)
+            .map(|n| lead.pos(t0 + n as f64 * sub_dt))
             .collect();
-        let lead_speed_end = lead.at(t0 + n_stages as f64 * stage).1;
-        let s_start = settings.excess_gap_m(lead.at(t0).0 - start_pos_m, start_speed_m_s.max(0.0));
+        let lead_speed_end = lead.speed(t0 + n_stages as f64 * stage);
+        let band_cut: Vec<f64> = (0..=n_stages)
+            .map(|k| lead.band_cut(t0 + k as f64 * stage).max(0.0))
+            .collect();
+        let s_start = settings.excess_gap_m(lead.pos(t0) - start_pos_m, start_speed_m_s.max(0.0));
         if !s_start.is_finite() {
             return Err(DpError::Scenario(
                 "the start gap is not a finite number".into(),
             ));
         }
-        let start_ceiling_excess_m =
-            (s_start - settings.excess_ceiling_m(start_speed_m_s.max(0.0))).max(0.0);
+        let start_ceiling_excess_m = (s_start
+            - (settings.excess_ceiling_m(start_speed_m_s.max(0.0)) - band_cut[0])
+                .max(settings.min_band_m))
+        .max(0.0);
         let dx = dv * stage / 2.0;
         // Gap range any speed may need: d_min (+ a start deficit) .. max_v d_max(v).
         let vmax = (nv - 1) as f64 * dv;
@@ -157,7 +263,22 @@ impl Grid {
             h_min: settings.h_min_s,
             recovery_rate: settings.recovery_rate_m_s,
             settings_ceiling: (settings.d_max_m, settings.d_min_m, settings.min_band_m),
+            band_cut,
+            speed_range: vec![(0, nv - 1); n_stages + 1],
         })
+    }
+
+    /// Allow at stage k only the speed nodes reachable from `v0` at stage 0 within
+    /// the acceleration bounds (exact pruning: nothing feasible is removed).
+    pub fn limit_to_reachable(&mut self, v0: f64, accel_min: f64, accel_max: f64) {
+        for (k, r) in self.speed_range.iter_mut().enumerate() {
+            let tau = k as f64 * self.stage_s;
+            let lo = ((v0 + accel_min * tau).max(0.0) / self.dv - 1e-6)
+                .floor()
+                .max(0.0) as usize;
+            let hi = ((v0 + accel_max * tau) / self.dv + 1e-6).ceil().max(0.0) as usize;
+            *r = (lo.min(self.nv - 1), hi.min(self.nv - 1));
+        }
     }
 
     pub fn v(&self, i: usize) -> f64 {
@@ -177,6 +298,10 @@ impl Grid {
     }
     /// Window slots inside the band at stage k and speed node i (may be empty).
     pub fn valid_slots(&self, k: usize, i: usize) -> (i64, i64) {
+        let (r_lo, r_hi) = self.speed_range[k.min(self.n_stages)];
+        if i < r_lo || i > r_hi {
+            return (0, -1);
+        }
         let v = self.v(i);
         let low_gap = self.d_min + self.h_min * v;
         let (gmin, gmax) = (low_gap + self.floor(k), low_gap + self.ceiling(k, v));
@@ -221,7 +346,8 @@ impl Grid {
     /// start's excess over it, recovered at the recovery rate).
     pub fn ceiling(&self, k: usize, v: f64) -> f64 {
         let (d_max, d_min, band) = self.settings_ceiling;
-        let base = (d_max - d_min - self.h_min * v).max(band);
+        let cut = self.band_cut[k.min(self.n_stages)];
+        let base = (d_max - d_min - self.h_min * v - cut).max(band);
         let tau = k as f64 * self.stage_s;
         base + (self.start_ceiling_excess_m - self.recovery_rate * tau).max(0.0)
     }

@@ -157,6 +157,7 @@ impl DpSolution {
                 let mut scratch = Vec::new();
                 if let Some(e) = stage_cost::simulate_stage(
                     vehicle,
+                    stage_cost::StageCost::Plant,
                     state,
                     c.accel_m_s2,
                     c.gear,
@@ -227,6 +228,7 @@ impl DpSolution {
             lead: &self.lead,
             shift_penalty_j: self.settings.shift_penalty_j,
             jerk_rate_limit: self.settings.jerk_rate_limit,
+            cost: stage_cost::StageCost::Plant,
         };
         match lookup(&ctx, k, state, next) {
             Some(c) => (c, true),
@@ -241,6 +243,7 @@ impl DpSolution {
             lead: &self.lead,
             shift_penalty_j: self.settings.shift_penalty_j,
             jerk_rate_limit: self.settings.jerk_rate_limit,
+            cost: stage_cost::StageCost::Plant,
         }
     }
 
@@ -257,6 +260,7 @@ impl DpSolution {
             .filter_map(|g| {
                 stage_cost::simulate_stage(
                     vehicle,
+                    stage_cost::StageCost::Plant,
                     state,
                     0.0,
                     g,

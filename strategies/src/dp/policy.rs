@@ -16,10 +16,9 @@
 //! the limit is dropped for that stage and counted. With 1 s stages and the
 //! vehicles' +-3 m/s^3 this rarely binds.
 
-use super::grid::Grid;
-use super::stage_cost::{simulate_stage, BIG_THRESHOLD};
+use super::grid::{Grid, LeadPath};
+use super::stage_cost::{simulate_stage, StageCost, Transitions, BIG_THRESHOLD};
 use ecoshift_models::plant::EgoState;
-use ecoshift_models::scenario::Trajectory;
 use ecoshift_models::Vehicle;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,9 +66,13 @@ pub fn value_at(grid: &Grid, values: &[f32], k: usize, p: f64, j: usize, gs: usi
 pub struct LookupCtx<'a> {
     pub grid: &'a Grid,
     pub vehicle: &'a Vehicle,
-    pub lead: &'a Trajectory,
+    /// The lead the band is checked against (the truth for `dp`, the prediction
+    /// less β σ for `dp-mpc`).
+    pub lead: &'a dyn LeadPath,
     pub shift_penalty_j: f64,
     pub jerk_rate_limit: bool,
+    /// How a stage simulated from the actual state is priced.
+    pub cost: StageCost,
 }
 
 /// The best command for stage k from `state`, given V_{k+1} (`next`).
@@ -81,7 +84,7 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
     let v = state.speed_m_s.max(0.0);
     let t = state.time_s;
     let lead: Vec<f64> = (0..=m)
-        .map(|n| ctx.lead.at(t + n as f64 * grid.sub_dt).0)
+        .map(|n| ctx.lead.pos(t + n as f64 * grid.sub_dt))
         .collect();
     let j_lo = ((v + lim.accel_min_m_s2 * dt) / grid.dv - 1e-9)
         .ceil()
@@ -103,7 +106,8 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
             if value_at(grid, next, k + 1, p_end, j, grid.state_gear(g)).is_none() {
                 continue;
             }
-            let Some(energy) = simulate_stage(veh, state, accel, g, m, grid.sub_dt, &mut states)
+            let Some(energy) =
+                simulate_stage(veh, ctx.cost, state, accel, g, m, grid.sub_dt, &mut states)
             else {
                 continue;
             };
@@ -131,6 +135,97 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
                 energy_j: energy,
                 value_j: energy + cost_to_go + pen,
                 end,
+                min_margin_m: margin.max(0.0),
+                jerk_relaxed: false,
+            };
+            let da = accel - state.accel_m_s2;
+            let jerk_ok = !ctx.jerk_rate_limit || (da >= jerk_lo && da <= jerk_hi);
+            let better = |b: &Option<Choice>| b.map_or(true, |b| c.value_j < b.value_j - 1e-6);
+            if jerk_ok && better(&best_jerk) {
+                best_jerk = Some(c);
+            }
+            if better(&best) {
+                best = Some(c);
+            }
+        }
+    }
+    best_jerk.or(best.map(|c| Choice {
+        jerk_relaxed: true,
+        ..c
+    }))
+}
+
+/// The same choice as [`lookup`] for a state exactly on speed node `i` at the
+/// start of stage k, read from the transition table instead of simulating the
+/// plant (the table *is* the plant's stage from that speed; energy does not depend
+/// on position or time). A receding-horizon rollout lands on speed nodes after its
+/// first stage, so only that stage needs the plant. `None` if nothing is feasible.
+pub fn lookup_on_node(
+    ctx: &LookupCtx<'_>,
+    tr: &Transitions,
+    k: usize,
+    i: usize,
+    state: EgoState,
+    next: &[f32],
+) -> Option<Choice> {
+    let grid = ctx.grid;
+    let lim = &ctx.vehicle.config.limits;
+    let (m, dt) = (grid.substeps, grid.stage_s);
+    let t = state.time_s;
+    let lead: Vec<f64> = (0..=m)
+        .map(|n| ctx.lead.pos(t + n as f64 * grid.sub_dt))
+        .collect();
+    let floor: Vec<f64> = (0..=m).map(|n| grid.floor_at(k, n)).collect();
+    let (jerk_lo, jerk_hi) = (lim.jerk_min_m_s3 * dt - 1e-9, lim.jerk_max_m_s3 * dt + 1e-9);
+    let cur_gear = state.gear.min(grid.n_gears - 1);
+    let gears = std::iter::once(cur_gear).chain((0..grid.n_gears).filter(|&g| g != cur_gear));
+    let mut best: Option<Choice> = None;
+    let mut best_jerk: Option<Choice> = None;
+    for o in 0..grid.n_off {
+        let j = i as i64 + grid.off_min + o as i64;
+        if j < 0 || j >= grid.nv as i64 || !tr.any[i * grid.n_off + o] {
+            continue;
+        }
+        let j = j as usize;
+        let mut margin = f64::INFINITY;
+        for n in 1..=m {
+            let (dx, vn) = tr.kin(grid, i, o, n);
+            let s = lead[n] - (state.pos_m + dx) - grid.d_min - grid.h_min * vn;
+            margin = margin.min(s - floor[n]);
+        }
+        if margin < -1e-9 {
+            continue;
+        }
+        let (dx, v_end) = tr.kin(grid, i, o, m);
+        let accel = (grid.v(j) - grid.v(i)) / dt;
+        let end_pos = state.pos_m + dx;
+        for g in gears.clone() {
+            let e = tr.energy(grid, i, g, o);
+            if e >= BIG_THRESHOLD {
+                continue;
+            }
+            let Some(cost_to_go) = value_at(grid, next, k + 1, end_pos, j, grid.state_gear(g))
+            else {
+                continue;
+            };
+            let pen = if g != cur_gear {
+                ctx.shift_penalty_j
+            } else {
+                0.0
+            };
+            let c = Choice {
+                accel_m_s2: accel,
+                gear: g,
+                energy_j: e as f64,
+                value_j: e as f64 + cost_to_go + pen,
+                end: EgoState {
+                    time_s: t + dt,
+                    pos_m: end_pos,
+                    speed_m_s: v_end,
+                    accel_m_s2: accel,
+                    soc: state.soc,
+                    gear: g,
+                },
                 min_margin_m: margin.max(0.0),
                 jerk_relaxed: false,
             };

@@ -12,11 +12,46 @@
 //! over-rev (the plant would override the gear) or the torque or battery limit
 //! cuts the acceleration. The per-step kinematics are kept for the spacing check
 //! inside the stage.
+//!
+//! [`StageCost::PaperFit`] keeps the plant's realisation (the same operating
+//! points, limits and brake blending) but prices each step with the paper's P_drv
+//! polynomial (`Vehicle::power_fit`) the MPCs use, P_b = P_aux + max(P_drv / η,
+//! η P_drv): it separates "better model" from "better solver" (used by `dp-mpc`).
 
 use super::grid::Grid;
-use ecoshift_models::plant::{Command, EgoState, Plant};
+use ecoshift_models::plant::{Command, EgoState, Plant, StepRecord};
 use ecoshift_models::Vehicle;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// What a stage's energy is measured with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StageCost {
+    /// The plant's battery terminal energy (motor map, battery, brake blending).
+    #[default]
+    Plant,
+    /// The paper's drive-power fit at the plant's operating point, with the MPCs'
+    /// η on the correct side of each flow and the auxiliary load.
+    PaperFit,
+}
+
+impl StageCost {
+    /// Energy of one plant step [J] under this cost model.
+    pub fn step_energy(self, vehicle: &Vehicle, r: &StepRecord, dt: f64) -> f64 {
+        match self {
+            StageCost::Plant => r.energy_j,
+            StageCost::PaperFit => {
+                let cfg = &vehicle.config;
+                let eta = cfg.transmission.efficiency;
+                let p_drv = vehicle
+                    .power_fit
+                    .eval(r.motor_speed_rad_s, r.motor_torque_nm);
+                (cfg.auxiliary.power_w + (p_drv / eta).max(eta * p_drv)) * dt
+            }
+        }
+    }
+}
 
 /// "Infeasible" in f32 value and cost tables (finite, so interpolation stays NaN-free).
 pub const BIG: f32 = 1e30;
@@ -37,8 +72,10 @@ pub struct Transitions {
 /// Simulate one stage on the plant from `start` at constant `accel` in `gear`.
 /// Returns the energy [J] and the state after each plant step, or `None` if the
 /// plant would not realise the command exactly.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_stage(
     vehicle: &Vehicle,
+    cost: StageCost,
     start: EgoState,
     accel: f64,
     gear: usize,
@@ -64,7 +101,7 @@ pub fn simulate_stage(
         if r.gear_overridden || r.traction_limited {
             return None;
         }
-        energy += r.energy_j;
+        energy += cost.step_energy(vehicle, &r, sub_dt);
         out.push(plant.state());
     }
     let end = plant.state().speed_m_s;
@@ -76,6 +113,11 @@ pub fn simulate_stage(
 
 impl Transitions {
     pub fn build(grid: &Grid, vehicle: &Vehicle, soc: f64) -> Transitions {
+        Self::build_with(grid, vehicle, soc, StageCost::Plant)
+    }
+
+    /// The table under a given cost model (the offline `dp` uses the plant's).
+    pub fn build_with(grid: &Grid, vehicle: &Vehicle, soc: f64, cost: StageCost) -> Transitions {
         let (ng, no, m) = (grid.n_gears, grid.n_off, grid.substeps);
         let rows: Vec<(Vec<f32>, Vec<f64>, Vec<f64>, Vec<bool>)> = (0..grid.nv)
             .into_par_iter()
@@ -101,9 +143,16 @@ impl Transitions {
                         gear: 0,
                     };
                     for g in 0..ng {
-                        let Some(e) =
-                            simulate_stage(vehicle, start, accel, g, m, grid.sub_dt, &mut states)
-                        else {
+                        let Some(e) = simulate_stage(
+                            vehicle,
+                            cost,
+                            start,
+                            accel,
+                            g,
+                            m,
+                            grid.sub_dt,
+                            &mut states,
+                        ) else {
                             continue;
                         };
                         energy[g * no + o] = e as f32;
