@@ -10,6 +10,7 @@ use ecoshift_models::strategy::{Plan, PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_prediction::{ConstantAcceleration, ConstantSpeed, Oracle, PwConfig, UkfPw};
 use ecoshift_strategies::dp::{Dp, DpSettings};
+use ecoshift_strategies::dp_mpc::{DpMpc, DpMpcSettings};
 use ecoshift_strategies::enumerate::{Enum, EnumSettings};
 use ecoshift_strategies::follower::{scheduled_gear, Follower, FollowerSettings};
 use ecoshift_strategies::miqp::Miqp;
@@ -45,6 +46,8 @@ pub enum StrategyKind {
     RelaxedNmpc,
     /// Offline dynamic programming with the true lead: the energy bound (oracle).
     Dp,
+    /// Receding-horizon DP on the predicted lead (plant models, a gear per stage).
+    DpMpc,
 }
 
 impl StrategyKind {
@@ -55,6 +58,7 @@ impl StrategyKind {
         StrategyKind::Nmpc,
         StrategyKind::RelaxedNmpc,
         StrategyKind::Dp,
+        StrategyKind::DpMpc,
     ];
 
     pub fn name(self) -> &'static str {
@@ -65,6 +69,7 @@ impl StrategyKind {
             StrategyKind::Nmpc => "nmpc",
             StrategyKind::RelaxedNmpc => "relaxed-nmpc",
             StrategyKind::Dp => "dp",
+            StrategyKind::DpMpc => "dp-mpc",
         }
     }
 
@@ -107,8 +112,35 @@ impl StrategyKind {
                     Dp::new(s).map_err(|e| format!("dp settings: {e}"))?,
                 ))
             }
+            StrategyKind::DpMpc => Ok(Box::new(
+                DpMpc::new(dp_mpc_settings(settings)?)
+                    .map_err(|e| format!("dp-mpc settings: {e}"))?,
+            )),
         }
     }
+}
+
+/// `dp-mpc` settings from an experiment table: `base` names a preset
+/// (`default`, `coarse`, `fine`, `paper-fit`) the other keys override; validated.
+pub fn dp_mpc_settings(table: &toml::Table) -> Result<DpMpcSettings, String> {
+    let mut table = table.clone();
+    let base = match table.remove("base") {
+        None => DpMpcSettings::default(),
+        Some(toml::Value::String(name)) => DpMpcSettings::preset(&name).ok_or_else(|| {
+            format!(
+                "dp-mpc settings: field `base`: expected one of {:?}, found \"{name}\"",
+                DpMpcSettings::PRESETS
+            )
+        })?,
+        Some(other) => {
+            return Err(format!(
+                "dp-mpc settings: field `base`: expected a preset name, found {other}"
+            ))
+        }
+    };
+    let s: DpMpcSettings = merged(base, &table, "dp-mpc")?;
+    s.validate().map_err(|e| format!("dp-mpc settings: {e}"))?;
+    Ok(s)
 }
 
 /// `miqp` settings from an experiment table, validated.

@@ -10,6 +10,8 @@
 //! * [`miqp`]: the `miqp` strategy (the paper's MIQP solved exactly).
 //! * [`follower`]: the non-eco reference (IDM + conventional shift schedule).
 //! * [`dp`]: the offline dynamic-programming optimum (an oracle).
+//! * [`dp_mpc`]: `dp-mpc`, receding-horizon DP on the predicted lead (dp's grid,
+//!   stage costs and policy).
 //! * [`nmpc`]: `nmpc` (fixed-ratio NLP by SQP over Clarabel) and `relaxed-nmpc`.
 //! * [`enumerate`]: `enum`, gear-schedule enumeration with exact fixed-gear subproblems.
 //! * [`export`]: instance export (free MPS with SOS/QUADOBJ, CPLEX LP, JSON).
@@ -18,6 +20,7 @@
 
 pub mod bnb;
 pub mod dp;
+pub mod dp_mpc;
 pub mod enumerate;
 pub mod export;
 pub mod follower;

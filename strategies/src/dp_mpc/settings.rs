@@ -1,0 +1,230 @@
+//! Settings of `dp-mpc`, with their defaults and reasons, and the named presets.
+//!
+//! The grid keys mean what they mean for the offline `dp` (they are passed to its
+//! [`DpSettings`]), so a `dp-mpc` grid and a `dp` grid with the same keys are the
+//! same grid. The spacing band is the MPCs': d_min + h_min v + β σ ≤ gap and
+//! gap + β σ ≤ d_max(v), *hard*, with `dp`'s speed-dependent ceiling d_max(v) =
+//! max(d_max, d_min + h_min v + 2 β σ + min_band) (the band never narrows below
+//! `min_band_m`) and its start relaxation (a start outside the band relaxes the
+//! violated bound to the start, tightened back at `recovery_rate_m_s`). If the
+//! predicted band cannot be kept over the whole horizon, the cycle is re-solved
+//! once with the terminal condition dropped and the band widened by
+//! `relaxed_extra_band_m`; only if that fails too does it brake (status
+//! `infeasible`).
+
+use crate::dp::stage_cost::StageCost;
+use crate::dp::{DpSettings, Terminal};
+use serde::{Deserialize, Serialize};
+
+/// Bad `dp-mpc` settings; the error names the field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DpMpcError {
+    #[error("dp-mpc setting `{field}`: {reason}")]
+    Setting { field: &'static str, reason: String },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DpMpcSettings {
+    /// Look-ahead [s] (the MPCs' 10 s); a whole number of stages.
+    pub horizon_s: f64,
+    /// DP stage length [s] (default 1 s: one control period); a whole multiple of
+    /// `plant_dt_s` that divides the 1 s re-plan period.
+    pub stage_s: f64,
+    /// Speed grid spacing [m/s] (default 0.2: 0.2 m/s² acceleration steps at 1 s
+    /// stages and 0.1 m position steps, `dp`'s coarse grid).
+    pub speed_step_m_s: f64,
+    /// Step of the returned plan [s] (the MPCs' 0.2 s); divides `stage_s`.
+    pub plan_dt_s: f64,
+    /// The plant's step [s]: stage costs are integrated on the plant at this step.
+    pub plant_dt_s: f64,
+    /// Confidence factor on the prediction's σ (the MPCs' β = 1).
+    pub beta: f64,
+    pub d_min_m: f64,
+    pub h_min_s: f64,
+    pub d_max_m: f64,
+    /// Smallest band width kept (speed-dependent d_max, as in `dp`) [m].
+    pub min_band_m: f64,
+    /// Penalty per gear change [J]; 0 (default, as in the plant) keeps the gear out
+    /// of the DP state, > 0 adds it.
+    pub shift_penalty_j: f64,
+    /// Rate at which a violated start bound is tightened back [m/s].
+    pub recovery_rate_m_s: f64,
+    /// At the horizon's end (default: on the speed node(s) nearest the predicted
+    /// lead speed, inside the band). A tolerance below half a speed step is
+    /// raised to it, so some node always qualifies. Without a tight end speed
+    /// every look-ahead spends the kinetic energy the tolerance allows (0.5 m/s
+    /// at 15 m/s is ~12 kJ, two seconds of cruising) and the next re-accelerates.
+    pub terminal: Terminal,
+    /// Price of the final gap, as a multiple of the plant's energy per metre of
+    /// steady cruise at the predicted lead's final speed (1 = default; 0 = the
+    /// offline `dp`'s terminal, band only, which a receding horizon exploits by
+    /// falling back in every look-ahead and catching up in the next).
+    pub terminal_distance_weight: f64,
+    /// Jerk bounds as a rate limit between stages (see `dp::policy`).
+    pub jerk_rate_limit: bool,
+    /// Stage energy from the plant (default) or from the paper's P_drv fit.
+    pub cost_model: StageCost,
+    /// The transition table is built once (SOC frozen, as in `dp`) and rebuilt
+    /// when the SOC has moved by more than this.
+    pub soc_rebuild_tol: f64,
+    /// Extra band width of the relaxed re-solve [m].
+    pub relaxed_extra_band_m: f64,
+}
+
+impl Default for DpMpcSettings {
+    fn default() -> Self {
+        DpMpcSettings {
+            horizon_s: 10.0,
+            stage_s: 1.0,
+            speed_step_m_s: 0.2,
+            plan_dt_s: 0.2,
+            plant_dt_s: 0.1,
+            beta: 1.0,
+            d_min_m: 5.0,
+            h_min_s: 1.5,
+            d_max_m: 40.0,
+            min_band_m: 10.0,
+            shift_penalty_j: 0.0,
+            recovery_rate_m_s: 1.0,
+            terminal: Terminal {
+                speed_tol_m_s: Some(0.0),
+                max_excess_gap_m: None,
+            },
+            terminal_distance_weight: 1.0,
+            jerk_rate_limit: true,
+            cost_model: StageCost::Plant,
+            soc_rebuild_tol: 0.05,
+            relaxed_extra_band_m: 20.0,
+        }
+    }
+}
+
+impl DpMpcSettings {
+    /// Named presets: `default`; `coarse` (0.4 m/s speed steps), `fine` (0.1 m/s),
+    /// `paper-fit` (stage cost from the paper's P_drv fit instead of the plant).
+    pub fn preset(name: &str) -> Option<Self> {
+        let d = Self::default();
+        Some(match name {
+            "default" => d,
+            "coarse" => DpMpcSettings {
+                speed_step_m_s: 0.4,
+                ..d
+            },
+            "fine" => DpMpcSettings {
+                speed_step_m_s: 0.1,
+                ..d
+            },
+            "paper-fit" => DpMpcSettings {
+                cost_model: StageCost::PaperFit,
+                ..d
+            },
+            _ => return None,
+        })
+    }
+
+    pub const PRESETS: &'static [&'static str] = &["default", "coarse", "fine", "paper-fit"];
+
+    /// Stages per horizon.
+    pub fn stages(&self) -> usize {
+        (self.horizon_s / self.stage_s).round() as usize
+    }
+
+    /// The offline DP's settings for this grid and band.
+    pub fn dp_settings(&self) -> DpSettings {
+        DpSettings {
+            stage_s: self.stage_s,
+            speed_step_m_s: self.speed_step_m_s,
+            plant_dt_s: self.plant_dt_s,
+            d_min_m: self.d_min_m,
+            h_min_s: self.h_min_s,
+            d_max_m: self.d_max_m,
+            min_band_m: self.min_band_m,
+            shift_penalty_j: self.shift_penalty_j,
+            recovery_rate_m_s: self.recovery_rate_m_s,
+            terminal: Terminal {
+                speed_tol_m_s: self
+                    .terminal
+                    .speed_tol_m_s
+                    .map(|t| t.max(0.5 * self.speed_step_m_s + 1e-9)),
+                ..self.terminal
+            },
+            plan_horizon_s: self.horizon_s,
+            jerk_rate_limit: self.jerk_rate_limit,
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), DpMpcError> {
+        use crate::dp::DpError;
+        self.dp_settings().validate().map_err(|e| match e {
+            DpError::Setting { field, reason } => DpMpcError::Setting {
+                field: if field == "plan_horizon_s" {
+                    "horizon_s"
+                } else {
+                    field
+                },
+                reason,
+            },
+            DpError::Scenario(reason) => DpMpcError::Setting {
+                field: "settings",
+                reason,
+            },
+        })?;
+        let bad = |field: &'static str, reason: String| Err(DpMpcError::Setting { field, reason });
+        let whole = |x: f64| (x - x.round()).abs() < 1e-6 && x.round() >= 1.0;
+        if !whole(self.horizon_s / self.stage_s) {
+            return bad(
+                "horizon_s",
+                format!(
+                    "expected a whole number of stages of stage_s = {} s, found {} s",
+                    self.stage_s, self.horizon_s
+                ),
+            );
+        }
+        if !(self.plan_dt_s.is_finite() && self.plan_dt_s > 0.0) {
+            return bad(
+                "plan_dt_s",
+                format!("expected a positive number, found {}", self.plan_dt_s),
+            );
+        }
+        if !whole(self.stage_s / self.plan_dt_s) {
+            return bad(
+                "plan_dt_s",
+                format!(
+                    "expected a step that divides stage_s = {} s, found {} s",
+                    self.stage_s, self.plan_dt_s
+                ),
+            );
+        }
+        if !(self.beta.is_finite() && self.beta >= 0.0) {
+            return bad(
+                "beta",
+                format!("expected a number >= 0, found {}", self.beta),
+            );
+        }
+        if !(self.terminal_distance_weight.is_finite() && self.terminal_distance_weight >= 0.0) {
+            return bad(
+                "terminal_distance_weight",
+                format!(
+                    "expected a number >= 0, found {}",
+                    self.terminal_distance_weight
+                ),
+            );
+        }
+        if !(self.soc_rebuild_tol.is_finite() && self.soc_rebuild_tol >= 0.0) {
+            return bad(
+                "soc_rebuild_tol",
+                format!("expected a number >= 0, found {}", self.soc_rebuild_tol),
+            );
+        }
+        if !(self.relaxed_extra_band_m.is_finite() && self.relaxed_extra_band_m >= 0.0) {
+            return bad(
+                "relaxed_extra_band_m",
+                format!(
+                    "expected a number >= 0, found {}",
+                    self.relaxed_extra_band_m
+                ),
+            );
+        }
+        Ok(())
+    }
+}
