@@ -70,6 +70,8 @@ pub struct Replay {
 }
 
 /// Closed loop on the plant: re-plan every `period_s`, apply at 0.1 s steps.
+/// The prediction handed to the strategy is a placeholder (the `dp` reads the
+/// oracle); [`closed_loop_with`] takes a real one.
 pub fn closed_loop(
     sc: &Scenario,
     vehicle: &Vehicle,
@@ -77,6 +79,56 @@ pub fn closed_loop(
     gear0: usize,
     d_min: f64,
     h_min: f64,
+) -> Replay {
+    let placeholder = |sc: &Scenario, t: f64| {
+        let (lp, lv) = sc.lead.at(t);
+        LeadPrediction {
+            t0_s: t,
+            dt_s: 0.2,
+            pos_m: vec![lp; 51],
+            speed_m_s: vec![lv; 51],
+            sigma_pos_m: vec![0.0; 51],
+            source: "constant-speed".into(),
+        }
+    };
+    closed_loop_with(
+        sc,
+        vehicle,
+        strategy,
+        gear0,
+        d_min,
+        h_min,
+        &placeholder,
+        &mut |_: &ecoshift_models::strategy::Plan| {},
+    )
+}
+
+/// The true lead over the next 10 s at 0.2 s (an oracle prediction, σ = 0).
+pub fn true_prediction(sc: &Scenario, t: f64) -> LeadPrediction {
+    let n = 50;
+    let (pos_m, speed_m_s) = (0..=n).map(|k| sc.lead.at(t + k as f64 * 0.2)).unzip();
+    LeadPrediction {
+        t0_s: t,
+        dt_s: 0.2,
+        pos_m,
+        speed_m_s,
+        sigma_pos_m: vec![0.0; n + 1],
+        source: "oracle".into(),
+    }
+}
+
+/// [`closed_loop`] with the lead predicted by `predict(scenario, t)`; every plan
+/// is handed to `inspect` before it is applied.
+#[allow(clippy::too_many_arguments)]
+pub fn closed_loop_with(
+    sc: &Scenario,
+    vehicle: &Vehicle,
+    strategy: &mut dyn Strategy,
+    gear0: usize,
+    d_min: f64,
+    h_min: f64,
+    predict: &dyn Fn(&Scenario, f64) -> LeadPrediction,
+    inspect: &mut dyn FnMut(&ecoshift_models::strategy::Plan),
 ) -> Replay {
     let (period_s, dt) = (1.0, 0.1);
     let start = EgoState {
@@ -102,15 +154,7 @@ pub fn closed_loop(
     let mut gear = gear0;
     while plant.state().time_s < sc.end_time_s - 1e-9 {
         let ego = plant.state();
-        let (lp, lv) = sc.lead.at(ego.time_s);
-        let lead = LeadPrediction {
-            t0_s: ego.time_s,
-            dt_s: 0.2,
-            pos_m: vec![lp; 51],
-            speed_m_s: vec![lv; 51],
-            sigma_pos_m: vec![0.0; 51],
-            source: "constant-speed".into(),
-        };
+        let lead = predict(sc, ego.time_s);
         let input = PlanInput {
             ego,
             lead: &lead,
@@ -119,7 +163,9 @@ pub fn closed_loop(
             time_limit_s: 1.0,
             oracle,
         };
+        strategy.prepare(&input);
         let plan = strategy.plan(&input);
+        inspect(&plan);
         r.statuses.push(plan.status);
         for k in 0..per {
             if plant.state().time_s >= sc.end_time_s - 1e-9 {
