@@ -50,27 +50,49 @@ fn ego_at(sc: &Scenario, gear: usize, veh: &ecoshift_models::Vehicle) -> EgoStat
     }
 }
 
-/// Tolerance of the match with `dp`: 1 % of the energy per metre driven. Both
-/// price the same plant stage costs on the same grid (0.2 m/s speed nodes, 1 s
-/// stages) and both end moving with the lead; what separates them is (i) the
-/// receding horizon's terminal: every 10 s look-ahead must end on the speed node
-/// nearest the lead's with its final gap priced at the cruise energy per metre,
-/// while `dp` sees the trip's end and drops to the back of the band there (up to
-/// 10 m less driven: compared per metre); and (ii) each re-plan starts from the
-/// plant's exact state between grid nodes (first stage simulated, cost-to-go
-/// interpolated). Measured: 0.01-0.7 % on these starts; a receding horizon that
-/// cashes in the terminal speed tolerance every cycle shows ~4.6 %.
-const MATCH_TOL: f64 = 0.01;
+/// Tolerances of the match with `dp`, on the energy per metre driven. Both price
+/// the same plant stage costs on the same grid (0.2 m/s speed nodes, 1 s
+/// stages) and both end moving with the lead. What separates them:
+/// * `dp` sees the trip's end and drops to the back of the band there (up to
+///   10 m less driven, a one-off saving no causal controller can time): hence
+///   per metre;
+/// * each re-plan starts from the plant's exact state between grid nodes (first
+///   stage simulated, cost-to-go interpolated);
+/// * the receding horizon's end: with `dp`'s own kind of end condition (the
+///   speed node nearest the lead's, final gap priced at the cruise energy per
+///   metre) the rest is grid rounding of the transient: 1 % (measured 0.01-0.7 %;
+///   an end that lets every look-ahead cash in 0.5 m/s of speed shows ~4.6 %);
+/// * with the default end (speed free, its kinetic energy priced at 1 J/J short
+///   of the lead's and 0.8 J/J above) the horizon also trades a little speed
+///   against those prices: 1.5 % (measured 0.25-1.06 %).
+const MATCH_TOL_NODE_END: f64 = 0.01;
+const MATCH_TOL_PRICED_END: f64 = 0.015;
+
+fn node_end() -> DpMpcSettings {
+    DpMpcSettings {
+        terminal: Terminal {
+            speed_tol_m_s: Some(0.0),
+            max_excess_gap_m: None,
+        },
+        terminal_kinetic_price_below: 0.0,
+        terminal_kinetic_price_above: 0.0,
+        ..Default::default()
+    }
+}
 
 #[test]
 fn matches_offline_dp_with_the_true_prediction() {
+    let cases: [(&str, fn() -> DpMpcSettings, f64); 2] = [
+        ("node end", node_end, MATCH_TOL_NODE_END),
+        ("priced end", DpMpcSettings::default, MATCH_TOL_PRICED_END),
+    ];
     for name in ["three-speed", "single-speed"] {
         let veh = vehicle(name);
         // Steady start inside the band; a start slower than the lead; one faster.
         for (v, v0, gap0) in [(15.0, 15.0, 30.0), (15.0, 12.0, 30.0), (12.0, 14.0, 40.0)] {
             let sc = constant_lead(v, v0, gap0);
             let gear0 = 1.min(veh.n_gears() - 1);
-            // The same end condition as dp-mpc's horizons: the nearest speed node.
+            // The same end condition as dp-mpc's node-end horizons: the nearest speed node.
             let mut dp = Dp::new(DpSettings {
                 terminal: Terminal {
                     speed_tol_m_s: Some(0.1 + 1e-9),
@@ -80,43 +102,42 @@ fn matches_offline_dp_with_the_true_prediction() {
             })
             .unwrap();
             let r_dp = dp_support::closed_loop(&sc, &veh, &mut dp, gear0, 5.0, 1.5);
-            let mut mpc = DpMpc::new(DpMpcSettings::default()).unwrap();
-            let r = closed_loop_with(
-                &sc,
-                &veh,
-                &mut mpc,
-                gear0,
-                5.0,
-                1.5,
-                &true_prediction,
-                &mut |_: &Plan| {},
-            );
-            // Per metre: `dp` knows the trip ends and drops to the back of the band
-            // at the end (10 m less to drive, a real but one-off saving no causal
-            // controller can time); dp-mpc prices the final gap and keeps it.
-            let per_m = |x: &dp_support::Replay| x.energy_j / x.distance_m;
-            let rel = (per_m(&r) - per_m(&r_dp)) / per_m(&r_dp);
-            println!(
-                "{name} lead {v} ego {v0} gap {gap0}: dp {:.0} J {:.2} J/m, dp-mpc {:.0} J {:.2} J/m ({:+.3} %), \
-                 end gap dp {:.1} mpc {:.1}, end v dp {:.2} mpc {:.2}",
-                r_dp.energy_j,
-                per_m(&r_dp),
-                r.energy_j,
-                per_m(&r),
-                100.0 * rel,
-                r_dp.final_gap_m,
-                r.final_gap_m,
-                r_dp.final_speed_m_s,
-                r.final_speed_m_s
-            );
-            assert!(r.statuses.iter().all(|s| *s == SolveStatus::Optimal));
-            assert!(r.min_excess_gap_m >= -1e-6, "{}", r.min_excess_gap_m);
-            assert!(
-                rel.abs() <= MATCH_TOL,
-                "{name} lead {v} ego {v0}: dp-mpc {} J/m vs dp {} J/m",
-                per_m(&r),
-                per_m(&r_dp)
-            );
+            for (label, settings, tol) in cases {
+                let mut mpc = DpMpc::new(settings()).unwrap();
+                let r = closed_loop_with(
+                    &sc,
+                    &veh,
+                    &mut mpc,
+                    gear0,
+                    5.0,
+                    1.5,
+                    &true_prediction,
+                    &mut |_: &Plan| {},
+                );
+                let per_m = |x: &dp_support::Replay| x.energy_j / x.distance_m;
+                let rel = (per_m(&r) - per_m(&r_dp)) / per_m(&r_dp);
+                println!(
+                    "{name} {label} lead {v} ego {v0} gap {gap0}: dp {:.0} J {:.2} J/m, dp-mpc {:.0} J {:.2} J/m ({:+.3} %), \
+                     end gap dp {:.1} mpc {:.1}, end v dp {:.2} mpc {:.2}",
+                    r_dp.energy_j,
+                    per_m(&r_dp),
+                    r.energy_j,
+                    per_m(&r),
+                    100.0 * rel,
+                    r_dp.final_gap_m,
+                    r.final_gap_m,
+                    r_dp.final_speed_m_s,
+                    r.final_speed_m_s
+                );
+                assert!(r.statuses.iter().all(|s| *s == SolveStatus::Optimal));
+                assert!(r.min_excess_gap_m >= -1e-6, "{}", r.min_excess_gap_m);
+                assert!(
+                    rel.abs() <= tol,
+                    "{name} {label} lead {v} ego {v0}: dp-mpc {} J/m vs dp {} J/m",
+                    per_m(&r),
+                    per_m(&r_dp)
+                );
+            }
         }
     }
 }

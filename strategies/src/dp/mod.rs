@@ -229,6 +229,7 @@ impl DpSolution {
             shift_penalty_j: self.settings.shift_penalty_j,
             jerk_rate_limit: self.settings.jerk_rate_limit,
             cost: stage_cost::StageCost::Plant,
+            accel_weight: 0.0,
         };
         match lookup(&ctx, k, state, next) {
             Some(c) => (c, true),
@@ -244,6 +245,7 @@ impl DpSolution {
             shift_penalty_j: self.settings.shift_penalty_j,
             jerk_rate_limit: self.settings.jerk_rate_limit,
             cost: stage_cost::StageCost::Plant,
+            accel_weight: 0.0,
         }
     }
 

@@ -73,6 +73,9 @@ pub struct LookupCtx<'a> {
     pub jerk_rate_limit: bool,
     /// How a stage simulated from the actual state is priced.
     pub cost: StageCost,
+    /// Comfort price w a^2 stage on a stage's acceleration [J / (m/s^2)^2 s]
+    /// (0 for `dp`); must match what the value function was built with.
+    pub accel_weight: f64,
 }
 
 /// The best command for stage k from `state`, given V_{k+1} (`next`).
@@ -133,7 +136,7 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
                 accel_m_s2: accel,
                 gear: g,
                 energy_j: energy,
-                value_j: energy + cost_to_go + pen,
+                value_j: energy + ctx.accel_weight * accel * accel * dt + cost_to_go + pen,
                 end,
                 min_margin_m: margin.max(0.0),
                 jerk_relaxed: false,
@@ -217,7 +220,7 @@ pub fn lookup_on_node(
                 accel_m_s2: accel,
                 gear: g,
                 energy_j: e as f64,
-                value_j: e as f64 + cost_to_go + pen,
+                value_j: e as f64 + ctx.accel_weight * accel * accel * dt + cost_to_go + pen,
                 end: EgoState {
                     time_s: t + dt,
                     pos_m: end_pos,

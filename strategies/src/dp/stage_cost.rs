@@ -183,6 +183,29 @@ impl Transitions {
         t
     }
 
+    /// The same table with a comfort price w a^2 stage added to every feasible
+    /// transition's cost (for the backward recursion; energies stay in `self`).
+    pub fn with_accel_price(&self, grid: &Grid, weight: f64) -> Transitions {
+        let mut t = Transitions {
+            energy: self.energy.clone(),
+            dpos: self.dpos.clone(),
+            vsub: self.vsub.clone(),
+            any: self.any.clone(),
+        };
+        for i in 0..grid.nv {
+            for g in 0..grid.n_gears {
+                for o in 0..grid.n_off {
+                    let at = (i * grid.n_gears + g) * grid.n_off + o;
+                    if t.energy[at] < BIG_THRESHOLD {
+                        let a = (grid.off_min + o as i64) as f64 * grid.dv / grid.stage_s;
+                        t.energy[at] += (weight * a * a * grid.stage_s) as f32;
+                    }
+                }
+            }
+        }
+        t
+    }
+
     pub fn energy(&self, grid: &Grid, i: usize, g: usize, o: usize) -> f32 {
         self.energy[(i * grid.n_gears + g) * grid.n_off + o]
     }

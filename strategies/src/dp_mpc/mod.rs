@@ -15,8 +15,11 @@
 //!   (speed node, next speed node, gear), or the paper's fit (`paper-fit`); the
 //!   table depends on neither time nor spacing, so it is built once (in
 //!   `prepare`, timed as build) and reused every cycle;
-//! * backward recursion ([`crate::dp::backward`]) to the terminal condition
-//!   (default: moving with the predicted lead at the horizon's end);
+//! * backward recursion ([`crate::dp::backward`]) from terminal values that
+//!   price what the horizon leaves to its successors: the final gap at the cruise
+//!   energy per metre, the kinetic energy short of (or above) the predicted
+//!   lead's at 1 J/J (0.8 J/J); without them a receding horizon is myopic (it
+//!   falls back or coasts down in every look-ahead and pays it back in the next);
 //! * policy ([`crate::dp::policy`]): the first stage is simulated on the plant
 //!   from the actual (off-grid) state; the rest of the plan is read off the
 //!   table from the nodes the rollout lands on.
@@ -44,6 +47,8 @@ struct Table {
     vehicle: String,
     soc: f64,
     transitions: Transitions,
+    /// The same with the comfort price folded in (the backward recursion's costs).
+    priced: Option<Transitions>,
     build_s: f64,
 }
 
@@ -127,10 +132,13 @@ impl DpMpc {
         }
         let t = Instant::now();
         let transitions = Transitions::build_with(grid, vehicle, soc, self.settings.cost_model);
+        let w = self.settings.accel_weight;
+        let priced = (w > 0.0).then(|| transitions.with_accel_price(grid, w));
         self.table = Some(Table {
             vehicle: vehicle.name().to_owned(),
             soc,
             transitions,
+            priced,
             build_s: t.elapsed().as_secs_f64(),
         });
         self.table_builds += 1;
@@ -208,8 +216,11 @@ fn solve_horizon(
     dp: &DpSettings,
     cost: StageCost,
     distance_weight: f64,
+    accel_weight: f64,
+    kinetic: (f64, f64),
     grid: &Grid,
     tr: &Transitions,
+    priced: &Transitions,
     vehicle: &Vehicle,
     lead: &dyn LeadPath,
     ego: EgoState,
@@ -217,6 +228,27 @@ fn solve_horizon(
     let t = Instant::now();
     let mut terminal = terminal_stage(grid, dp);
     let price = distance_price_j_per_m(grid, tr, distance_weight);
+    let tr_plain = tr;
+    let tr = priced;
+    let (kin_below, kin_above) = kinetic;
+    if kin_below > 0.0 || kin_above > 0.0 {
+        let k = grid.n_stages;
+        let m = vehicle.mass();
+        let v_ref = grid.lead_speed_end.max(0.0);
+        for i in 0..grid.nv {
+            let d_ke = 0.5 * m * (v_ref * v_ref - grid.v(i) * grid.v(i));
+            let c = (if d_ke > 0.0 { kin_below } else { kin_above } * d_ke) as f32;
+            for g in 0..grid.state_gears {
+                for w in 0..grid.nw {
+                    let at = grid.idx(i, g, w);
+                    if terminal[at] < BIG_THRESHOLD {
+                        terminal[at] += c;
+                    }
+                }
+            }
+        }
+        let _ = k;
+    }
     if price > 0.0 {
         let k = grid.n_stages;
         let lead = grid.lead_at_stage(k);
@@ -241,6 +273,7 @@ fn solve_horizon(
         shift_penalty_j: dp.shift_penalty_j,
         jerk_rate_limit: dp.jerk_rate_limit,
         cost,
+        accel_weight,
     };
     let first = lookup(&ctx, 0, ego, values.stage(grid, tr, dp, 1))?;
     let mut choices = vec![(first, true)];
@@ -250,7 +283,7 @@ fn solve_horizon(
         let node = (state.speed_m_s / grid.dv).round();
         let on_node = (state.speed_m_s - node * grid.dv).abs() < 1e-6 && node >= 0.0;
         let c = if on_node {
-            lookup_on_node(&ctx, tr, k, node as usize, state, next)
+            lookup_on_node(&ctx, tr_plain, k, node as usize, state, next)
         } else {
             None
         }
@@ -301,12 +334,21 @@ impl Strategy for DpMpc {
         let tr = &table.transitions;
         let cost = self.settings.cost_model;
         let dw = self.settings.terminal_distance_weight;
+        let aw = self.settings.accel_weight;
+        let kin = (
+            self.settings.terminal_kinetic_price_below,
+            self.settings.terminal_kinetic_price_above,
+        );
+        let priced = table.priced.as_ref().unwrap_or(tr);
         let mut solved = solve_horizon(
             &strict,
             cost,
             dw,
+            aw,
+            kin,
             &grid,
             tr,
+            priced,
             input.vehicle,
             &lead,
             input.ego,
@@ -314,7 +356,19 @@ impl Strategy for DpMpc {
         let mut was_relaxed = false;
         if solved.is_none() {
             if let Some(g) = self.grid(&relaxed, input, &lead) {
-                solved = solve_horizon(&relaxed, cost, dw, &g, tr, input.vehicle, &lead, input.ego);
+                solved = solve_horizon(
+                    &relaxed,
+                    cost,
+                    dw,
+                    aw,
+                    kin,
+                    &g,
+                    tr,
+                    priced,
+                    input.vehicle,
+                    &lead,
+                    input.ego,
+                );
                 was_relaxed = solved.is_some();
             }
         }

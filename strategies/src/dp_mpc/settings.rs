@@ -49,17 +49,32 @@ pub struct DpMpcSettings {
     pub shift_penalty_j: f64,
     /// Rate at which a violated start bound is tightened back [m/s].
     pub recovery_rate_m_s: f64,
-    /// At the horizon's end (default: on the speed node(s) nearest the predicted
-    /// lead speed, inside the band). A tolerance below half a speed step is
-    /// raised to it, so some node always qualifies. Without a tight end speed
-    /// every look-ahead spends the kinetic energy the tolerance allows (0.5 m/s
-    /// at 15 m/s is ~12 kJ, two seconds of cruising) and the next re-accelerates.
+    /// Hard end condition besides the band (default: none; the end speed is
+    /// priced instead, see `terminal_kinetic_price_*`). A speed tolerance below
+    /// half a speed step is raised to it, so some node always qualifies. An end
+    /// speed that is free *and* unpriced lets every look-ahead spend the ego's
+    /// kinetic energy (0.5 m/s at 15 m/s is ~12 kJ, two seconds of cruising)
+    /// and the next re-accelerate; a tight one (the nearest node to the
+    /// predicted lead speed) makes the ego brake for every stop the predictor
+    /// foresees: on paper-sumo/run-01 with `ukf-pw` 149 Wh/km single-speed
+    /// against 142 with the priced free end.
     pub terminal: Terminal,
     /// Price of the final gap, as a multiple of the plant's energy per metre of
     /// steady cruise at the predicted lead's final speed (1 = default; 0 = the
     /// offline `dp`'s terminal, band only, which a receding horizon exploits by
     /// falling back in every look-ahead and catching up in the next).
     pub terminal_distance_weight: f64,
+    /// Price of the final kinetic energy short of the predicted lead's,
+    /// ½ m (v_lead² − v²) > 0, in J per J (default 1: re-accelerating costs at
+    /// least that), and of any excess (< 0; default 0.8: what regenerating back
+    /// recovers through motor and battery). 0, 0 = not priced (hold the end
+    /// speed with `terminal` instead).
+    pub terminal_kinetic_price_below: f64,
+    pub terminal_kinetic_price_above: f64,
+    /// Comfort price w a^2 per second of acceleration a [J / (m/s^2)^2 s], added
+    /// to the plant energy in the DP's cost (the MPCs' w2 / w1 = 500; 0 = energy
+    /// only, as the offline `dp`).
+    pub accel_weight: f64,
     /// Jerk bounds as a rate limit between stages (see `dp::policy`).
     pub jerk_rate_limit: bool,
     /// Stage energy from the plant (default) or from the paper's P_drv fit.
@@ -86,11 +101,11 @@ impl Default for DpMpcSettings {
             min_band_m: 10.0,
             shift_penalty_j: 0.0,
             recovery_rate_m_s: 1.0,
-            terminal: Terminal {
-                speed_tol_m_s: Some(0.0),
-                max_excess_gap_m: None,
-            },
+            terminal: Terminal::FREE,
             terminal_distance_weight: 1.0,
+            terminal_kinetic_price_below: 1.0,
+            terminal_kinetic_price_above: 0.8,
+            accel_weight: 0.0,
             jerk_rate_limit: true,
             cost_model: StageCost::Plant,
             soc_rebuild_tol: 0.05,
@@ -208,6 +223,26 @@ impl DpMpcSettings {
                     "expected a number >= 0, found {}",
                     self.terminal_distance_weight
                 ),
+            );
+        }
+        for (field, v) in [
+            (
+                "terminal_kinetic_price_below",
+                self.terminal_kinetic_price_below,
+            ),
+            (
+                "terminal_kinetic_price_above",
+                self.terminal_kinetic_price_above,
+            ),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(field, format!("expected a number >= 0, found {v}"));
+            }
+        }
+        if !(self.accel_weight.is_finite() && self.accel_weight >= 0.0) {
+            return bad(
+                "accel_weight",
+                format!("expected a number >= 0, found {}", self.accel_weight),
             );
         }
         if !(self.soc_rebuild_tol.is_finite() && self.soc_rebuild_tol >= 0.0) {
