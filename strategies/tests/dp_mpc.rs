@@ -82,7 +82,8 @@ fn node_end() -> DpMpcSettings {
 
 #[test]
 fn matches_offline_dp_with_the_true_prediction() {
-    let cases: [(&str, fn() -> DpMpcSettings, f64); 2] = [
+    type Case = (&'static str, fn() -> DpMpcSettings, f64);
+    let cases: [Case; 2] = [
         ("node end", node_end, MATCH_TOL_NODE_END),
         ("priced end", DpMpcSettings::default, MATCH_TOL_PRICED_END),
     ];
