@@ -211,6 +211,39 @@ fn distance_price_j_per_m(grid: &Grid, tr: &Transitions, weight: f64) -> f64 {
     weight * (e as f64 / (grid.v(i) * grid.stage_s)).max(0.0)
 }
 
+/// The horizon's terminal values: `dp`'s end condition (0 inside, BIG outside),
+/// plus the final gap at `distance_weight` times the cruise price per metre, plus
+/// the kinetic energy short of (`kinetic.0` J/J) or above (`kinetic.1` J/J) the
+/// predicted lead's final speed.
+fn terminal_values(
+    grid: &Grid,
+    dp: &DpSettings,
+    tr: &Transitions,
+    vehicle: &Vehicle,
+    distance_weight: f64,
+    kinetic: (f64, f64),
+) -> Vec<f32> {
+    let mut terminal = terminal_stage(grid, dp);
+    let k = grid.n_stages;
+    let price = distance_price_j_per_m(grid, tr, distance_weight);
+    let lead = grid.lead_at_stage(k);
+    let m = vehicle.mass();
+    let v_ref = grid.lead_speed_end.max(0.0);
+    for i in 0..grid.nv {
+        let d_ke = 0.5 * m * (v_ref * v_ref - grid.v(i) * grid.v(i));
+        let kin = if d_ke > 0.0 { kinetic.0 } else { kinetic.1 } * d_ke;
+        for g in 0..grid.state_gears {
+            for w in 0..grid.nw {
+                let at = grid.idx(i, g, w);
+                if terminal[at] < BIG_THRESHOLD {
+                    terminal[at] += (kin + price * (lead - grid.pos(k, w))) as f32;
+                }
+            }
+        }
+    }
+    terminal
+}
+
 #[allow(clippy::too_many_arguments)]
 fn solve_horizon(
     dp: &DpSettings,
@@ -226,43 +259,9 @@ fn solve_horizon(
     ego: EgoState,
 ) -> Option<Solved> {
     let t = Instant::now();
-    let mut terminal = terminal_stage(grid, dp);
-    let price = distance_price_j_per_m(grid, tr, distance_weight);
+    let terminal = terminal_values(grid, dp, tr, vehicle, distance_weight, kinetic);
     let tr_plain = tr;
     let tr = priced;
-    let (kin_below, kin_above) = kinetic;
-    if kin_below > 0.0 || kin_above > 0.0 {
-        let k = grid.n_stages;
-        let m = vehicle.mass();
-        let v_ref = grid.lead_speed_end.max(0.0);
-        for i in 0..grid.nv {
-            let d_ke = 0.5 * m * (v_ref * v_ref - grid.v(i) * grid.v(i));
-            let c = (if d_ke > 0.0 { kin_below } else { kin_above } * d_ke) as f32;
-            for g in 0..grid.state_gears {
-                for w in 0..grid.nw {
-                    let at = grid.idx(i, g, w);
-                    if terminal[at] < BIG_THRESHOLD {
-                        terminal[at] += c;
-                    }
-                }
-            }
-        }
-        let _ = k;
-    }
-    if price > 0.0 {
-        let k = grid.n_stages;
-        let lead = grid.lead_at_stage(k);
-        for i in 0..grid.nv {
-            for g in 0..grid.state_gears {
-                for w in 0..grid.nw {
-                    let at = grid.idx(i, g, w);
-                    if terminal[at] < BIG_THRESHOLD {
-                        terminal[at] += (price * (lead - grid.pos(k, w))) as f32;
-                    }
-                }
-            }
-        }
-    }
     let mut values = Values::solve_from(grid, tr, dp, VALUE_MEMORY_BUDGET_BYTES, terminal);
     let backward_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
