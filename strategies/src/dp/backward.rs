@@ -35,7 +35,7 @@ pub fn terminal_stage(grid: &Grid, settings: &DpSettings) -> Vec<f32> {
         for w in lo.max(0)..=hi {
             let w = w as usize;
             let excess = lead - grid.pos(k, w) - grid.d_min - grid.h_min * v;
-            if t.max_excess_gap_m.map_or(true, |m| excess <= m + 1e-9) {
+            if t.max_excess_gap_m.is_none_or(|m| excess <= m + 1e-9) {
                 for g in 0..grid.state_gears {
                     out[grid.idx(i, g, w)] = 0.0;
                 }

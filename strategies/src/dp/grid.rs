@@ -178,7 +178,7 @@ impl Grid {
         if lead.is_empty() {
             return Err(DpError::Scenario("the lead trajectory is empty".into()));
         }
-        if !(end_time_s > t0) {
+        if end_time_s.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
             return Err(DpError::Scenario(format!(
                 "end time {end_time_s} s is not after the start {t0} s"
             )));

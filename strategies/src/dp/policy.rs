@@ -143,7 +143,7 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
             };
             let da = accel - state.accel_m_s2;
             let jerk_ok = !ctx.jerk_rate_limit || (da >= jerk_lo && da <= jerk_hi);
-            let better = |b: &Option<Choice>| b.map_or(true, |b| c.value_j < b.value_j - 1e-6);
+            let better = |b: &Option<Choice>| b.is_none_or(|b| c.value_j < b.value_j - 1e-6);
             if jerk_ok && better(&best_jerk) {
                 best_jerk = Some(c);
             }

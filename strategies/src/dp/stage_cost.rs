@@ -119,7 +119,8 @@ impl Transitions {
     /// The table under a given cost model (the offline `dp` uses the plant's).
     pub fn build_with(grid: &Grid, vehicle: &Vehicle, soc: f64, cost: StageCost) -> Transitions {
         let (ng, no, m) = (grid.n_gears, grid.n_off, grid.substeps);
-        let rows: Vec<(Vec<f32>, Vec<f64>, Vec<f64>, Vec<bool>)> = (0..grid.nv)
+        type Row = (Vec<f32>, Vec<f64>, Vec<f64>, Vec<bool>);
+        let rows: Vec<Row> = (0..grid.nv)
             .into_par_iter()
             .map(|i| {
                 let mut energy = vec![BIG; ng * no];

@@ -130,7 +130,7 @@ pub fn closed_loop_with(
     predict: &dyn Fn(&Scenario, f64) -> LeadPrediction,
     inspect: &mut dyn FnMut(&ecoshift_models::strategy::Plan),
 ) -> Replay {
-    let (period_s, dt) = (1.0, 0.1);
+    let (period_s, dt): (f64, f64) = (1.0, 0.1);
     let start = EgoState {
         time_s: sc.ego_start.time_s,
         pos_m: sc.ego_start.pos_m,
@@ -140,7 +140,7 @@ pub fn closed_loop_with(
         gear: gear0,
     };
     let mut plant = Plant::new(vehicle, start);
-    let per = (period_s / dt as f64).round() as usize;
+    let per = (period_s / dt).round() as usize;
     let mut r = Replay {
         energy_j: 0.0,
         distance_m: 0.0,
