@@ -3,7 +3,7 @@
 //! instances. The accuracy statement checked: HiGHS's lower bound L and the true
 //! objective U at its point bracket the MIQP optimum, `U − L ≤ 1e-6·max(|U|, 1)`
 //! plus HiGHS's reported MIP gap, and our optimum lies in `[L, U]` up to our own gap
-//! and 1e-5 relative for our B&B's integrality tolerances (see `agrees`).
+//! and 1e-6 relative for our B&B's integrality tolerances (see `agrees`).
 
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::scenario::manifest::load_scenario;
@@ -51,20 +51,20 @@ fn bracket(p: &Problem, o: &OaOutcome) -> (f64, f64) {
     (l, u)
 }
 
-/// Our optimum `f` (with our relative gap `gap`) lies in [L, U] up to 1e-5
+/// Our optimum `f` (with our relative gap `gap`) lies in [L, U] up to 1e-6
 /// relative: our B&B accepts an incumbent whose integer variables and SOS sets
-/// are off by up to its `int_tol`/`sos_tol` (1e-5), and that buys objective: on
-/// the 96 cross-check instances ours is below HiGHS's lower bound by up to
-/// 4.6e-6 relative (three-speed, an integrality/SOS residual of 3.3e-6 at a
-/// point that meets every row to 1e-10), never more.
+/// are off by up to its `int_tol`/`sos_tol`, and that buys objective. With the
+/// former 1e-5 tolerances ours was below HiGHS's lower bound by up to 4.6e-6
+/// relative on the 96 cross-check instances; with 1e-6 (issue 13) the two
+/// exported instances here are below it by 1.8e-8 and 5.6e-8.
 fn agrees(f: f64, gap: f64, l: f64, u: f64) {
     let scale = u.abs().max(1.0);
     assert!(
-        f >= l - 1e-5 * scale,
+        f >= l - 1e-6 * scale,
         "ours {f} below HiGHS's lower bound {l}"
     );
     assert!(
-        f <= u + (gap + 1e-5) * scale,
+        f <= u + (gap + 1e-6) * scale,
         "ours {f} above HiGHS's feasible {u}"
     );
 }
