@@ -36,6 +36,7 @@ use crate::dp::grid::{Grid, LeadPath, PredictedLead};
 use crate::dp::policy::{fallback, lookup, lookup_on_node, Choice, LookupCtx};
 use crate::dp::stage_cost::{StageCost, Transitions, BIG_THRESHOLD};
 use crate::dp::{DpSettings, Terminal, VALUE_MEMORY_BUDGET_BYTES};
+use crate::mpc::solution::fallback_plan;
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
@@ -160,6 +161,37 @@ impl DpMpc {
         let lim = &input.vehicle.config.limits;
         grid.limit_to_reachable(e.speed_m_s, lim.accel_min_m_s2, lim.accel_max_m_s2);
         Some(grid)
+    }
+
+    /// The plan when no grid or solve succeeded. Closer than the band's lower
+    /// edge d_min + h_min v (or without a usable prediction): brake at the
+    /// vehicle's limit. Further back: the MIQP's safe fallback
+    /// ([`fallback_plan`], constant-time-gap following of the predicted lead).
+    /// Braking in that case too left the ego parked for good once it fell behind
+    /// the band (cycles/udds three-speed: the gap grew past 2 km, and the position
+    /// grid with it, until one cycle took minutes).
+    fn safe_plan(&self, input: &PlanInput<'_>, status: SolveStatus) -> Plan {
+        let n = (self.settings.horizon_s / self.settings.plan_dt_s).round() as usize;
+        let e = input.ego;
+        let gap = if input.lead.is_empty() {
+            f64::NAN
+        } else {
+            input.lead.at(e.time_s).0 - e.pos_m
+        };
+        let floor = self.dp.d_min_m + self.dp.h_min_s * e.speed_m_s.max(0.0);
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(gap >= floor) {
+            return self.braking_plan(input, status);
+        }
+        fallback_plan(
+            input,
+            n,
+            self.settings.plan_dt_s,
+            self.dp.h_min_s,
+            self.dp.d_min_m,
+            status,
+            SolveStats::default(),
+        )
     }
 
     fn braking_plan(&self, input: &PlanInput<'_>, status: SolveStatus) -> Plan {
@@ -316,7 +348,7 @@ impl Strategy for DpMpc {
 
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         if bad_input(input).is_some() {
-            return self.braking_plan(input, SolveStatus::Fallback);
+            return self.safe_plan(input, SolveStatus::Fallback);
         }
         let lead = Extended(PredictedLead::new(input.lead, self.settings.beta));
         let strict = self.dp.clone();
@@ -326,7 +358,7 @@ impl Strategy for DpMpc {
             ..strict.clone()
         };
         let Some(grid) = self.grid(&strict, input, &lead) else {
-            return self.braking_plan(input, SolveStatus::Fallback);
+            return self.safe_plan(input, SolveStatus::Fallback);
         };
         self.ensure_table(input.vehicle, &grid, input.ego.soc);
         let table = self.table.as_ref().expect("built above");
@@ -372,7 +404,7 @@ impl Strategy for DpMpc {
             }
         }
         let Some(s) = solved else {
-            let mut plan = self.braking_plan(input, SolveStatus::Infeasible);
+            let mut plan = self.safe_plan(input, SolveStatus::Infeasible);
             plan.stats.extra.insert("dp_mpc_relaxed".into(), 1.0);
             return plan;
         };
