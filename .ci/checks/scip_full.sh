@@ -14,11 +14,12 @@ printf 'formulation = { cutoff = "sos2", mccormick = "motor-box" }\nfixed_gear_s
 cargo build --release
 cargo build --release -p ecoshift-strategies --example miqp_probe
 mkdir -p "$dir/mps"
+bin="${CARGO_TARGET_DIR:-target}/release"
 for id in "${IDS[@]}"; do
-  target/release/ecoshift instances export --id "$id" --vehicle single-speed --settings "$dir/paper.toml" --out "$dir/mps"
+  "$bin/ecoshift" instances export --id "$id" --vehicle single-speed --settings "$dir/paper.toml" --out "$dir/mps"
 done
 list=$(IFS=,; echo "${IDS[*]}")
-PROBE_CSV="$dir/ours.csv" target/release/examples/miqp_probe single-speed 60 "$list" paper
+PROBE_CSV="$dir/ours.csv" "$bin/examples/miqp_probe" single-speed 60 "$list" paper
 OMP_NUM_THREADS=1 python3 .ci/scip_full_horizon.py solve "$dir/mps" --csv "$dir/scip.csv" --time-limit 300
 python3 .ci/scip_full_horizon.py compare --scip "$dir/scip.csv" --ours "$dir/ours.csv" \
   --min-instances ${#IDS[@]} --min-proved ${#IDS[@]}

@@ -33,7 +33,7 @@ SETTINGS=$(mktemp)
 trap 'rm -f "$SETTINGS"' EXIT
 printf 'formulation = { cutoff = "sos2", mccormick = "motor-box" }\nfixed_gear_starts_when_warm = true\n' > "$SETTINGS"
 cargo build --release
-BIN=target/release/ecoshift
+BIN="${CARGO_TARGET_DIR:-target}/release/ecoshift"
 for id in "${IDS[@]}"; do
   for v in "${VEHICLES[@]}"; do
     "$BIN" instances export --id "$id" --vehicle "$v" --settings "$SETTINGS" --out "$DIR"
