@@ -8,6 +8,7 @@ use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::scenario::{EgoStart, Scenario, Trajectory};
 use ecoshift_models::strategy::{PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
+use ecoshift_strategies::mpc::testbed::constant_speed_prediction;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -70,8 +71,8 @@ pub struct Replay {
 }
 
 /// Closed loop on the plant: re-plan every `period_s`, apply at 0.1 s steps.
-/// The prediction handed to the strategy is a placeholder (the `dp` reads the
-/// oracle); [`closed_loop_with`] takes a real one.
+/// The strategy gets a constant-speed prediction (`mpc::testbed`), which the
+/// oracle `dp` does not read; [`closed_loop_with`] takes any predictor.
 pub fn closed_loop(
     sc: &Scenario,
     vehicle: &Vehicle,
@@ -80,17 +81,8 @@ pub fn closed_loop(
     d_min: f64,
     h_min: f64,
 ) -> Replay {
-    let placeholder = |sc: &Scenario, t: f64| {
-        let (lp, lv) = sc.lead.at(t);
-        LeadPrediction {
-            t0_s: t,
-            dt_s: 0.2,
-            pos_m: vec![lp; 51],
-            speed_m_s: vec![lv; 51],
-            sigma_pos_m: vec![0.0; 51],
-            source: "constant-speed".into(),
-        }
-    };
+    // The oracle `dp` never reads the prediction; it still gets a well-formed one.
+    let prediction = |sc: &Scenario, t: f64| constant_speed_prediction(sc, t, 10.0, 0.2);
     closed_loop_with(
         sc,
         vehicle,
@@ -98,7 +90,7 @@ pub fn closed_loop(
         gear0,
         d_min,
         h_min,
-        &placeholder,
+        &prediction,
         &mut |_: &ecoshift_models::strategy::Plan| {},
     )
 }
