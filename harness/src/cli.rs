@@ -189,6 +189,9 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
         m.rms_accel_m_s2, m.rms_jerk_m_s3, m.gear_shifts
     );
     println!("solve      {} cycles, mean {:.2} ms, p50 {:.2}, p95 {:.2}, p99 {:.2}, max {:.2} ms, {} over budget, statuses {}", m.n_cycles, m.solve_mean_ms, m.solve_p50_ms, m.solve_p95_ms, m.solve_p99_ms, m.solve_max_ms, m.over_budget, m.statuses);
+    if let Some(g) = crate::metrics::GapStats::of_cycles(&out.cycles) {
+        println!("certified  {g}");
+    }
     Ok(())
 }
 

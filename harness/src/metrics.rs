@@ -3,7 +3,7 @@
 //! Energy is battery terminal energy (sum of the plant's per-step energy); safety
 //! is measured against the *true* lead; solve-time statistics use solve time only.
 
-use crate::sim::RunTrace;
+use crate::sim::{CycleRecord, RunTrace};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -179,4 +179,69 @@ pub fn compute(trace: &RunTrace, limits: SpacingLimits, budget_s: f64, dt: f64) 
     m.nodes_total = c.iter().map(|r| r.nodes).sum();
     m.iterations_total = c.iter().map(|r| r.iterations).sum();
     m
+}
+
+/// Certified relative gaps, (objective − bound) / max(|objective|, 1), over the
+/// cycles that report a finite one (branch-and-bound strategies): p50, p90,
+/// max and how many are at most 1 %. Computed from the cycle table, so the run
+/// row's schema (and the digests of results benched before) stay as they are.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GapStats {
+    pub p50: f64,
+    pub p90: f64,
+    pub max: f64,
+    pub within_1pct: usize,
+    pub cycles: usize,
+}
+
+impl GapStats {
+    /// `None` when no cycle reported a finite gap.
+    pub fn of(gaps: impl IntoIterator<Item = f64>) -> Option<GapStats> {
+        let mut g: Vec<f64> = gaps.into_iter().filter(|g| g.is_finite()).collect();
+        g.sort_by(f64::total_cmp);
+        let max = *g.last()?;
+        Some(GapStats {
+            p50: percentile(&g, 0.5),
+            p90: percentile(&g, 0.9),
+            max,
+            within_1pct: g.iter().filter(|&&x| x <= 0.01).count(),
+            cycles: g.len(),
+        })
+    }
+
+    pub fn of_cycles(c: &[CycleRecord]) -> Option<GapStats> {
+        Self::of(c.iter().filter_map(|r| r.mip_gap))
+    }
+}
+
+impl std::fmt::Display for GapStats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "gap p50 {:.2} %, p90 {:.2} %, max {:.2} % ({} of {} cycles <= 1 %)",
+            100.0 * self.p50,
+            100.0 * self.p90,
+            100.0 * self.max,
+            self.within_1pct,
+            self.cycles
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gap_stats_skip_cycles_without_a_finite_gap() {
+        let g = GapStats::of([0.002, f64::NAN, 0.5, f64::INFINITY, 0.01]).expect("three gaps");
+        assert_eq!((g.p50, g.p90, g.max), (0.01, 0.5, 0.5));
+        assert_eq!((g.within_1pct, g.cycles), (2, 3));
+        let line = g.to_string();
+        assert!(
+            line.contains("p50 1.00 %") && line.contains("(2 of 3 cycles <= 1 %)"),
+            "{line}"
+        );
+        assert_eq!(GapStats::of([f64::NAN]), None);
+    }
 }

@@ -15,7 +15,7 @@
 use ecoshift_models::recorded::read_dir;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::bnb::{self, ClarabelBackend, RelaxationBackend};
-use ecoshift_strategies::mpc::solve::warm_starts;
+use ecoshift_strategies::mpc::solve::{relaxation_backend, warm_starts};
 use ecoshift_strategies::mpc::{build, MpcSettings};
 use std::path::Path;
 use std::time::Instant;
@@ -54,6 +54,11 @@ fn main() {
     {
         settings.clarabel.refine_max_iter = n;
     }
+    // PROBE_BACKEND: the relaxation backend (clarabel, pdas, osqp); default clarabel.
+    if let Ok(b) = std::env::var("PROBE_BACKEND") {
+        settings.relaxation_backend =
+            serde_json::from_str(&format!("\"{b}\"")).expect("a backend name");
+    }
     let veh = Vehicle::load(&root.join(format!("vehicles/{vehicle}.toml"))).expect("vehicle");
     let cycles = read_dir(&root.join("benches/instances")).expect("instances");
     // PROBE_CSV=path: also one CSV row per instance (for benches/verification).
@@ -91,9 +96,9 @@ fn main() {
         let mut bs = settings.bnb.clone();
         bs.time_limit_s = limit;
         let starts = warm_starts(&mp, &settings, None);
-        let mut be2 = ClarabelBackend::new(p, settings.clarabel).expect("backend");
         let t1 = Instant::now();
-        let out = bnb::solve(p, &mut be2, &bs, &starts);
+        let mut be2 = relaxation_backend(p, &settings).expect("backend");
+        let out = bnb::solve(p, be2.as_mut(), &bs, &starts);
         let ms = t1.elapsed().as_secs_f64() * 1e3;
         // Diagnostics: which integrality is the relaxation's weak part? Bound with
         // the incumbent's gears fixed (SOS2 free), and with its SOS2 segments fixed

@@ -2,13 +2,20 @@
 //! configured gap) by our branch-and-bound over Clarabel relaxations.
 //!
 //! Each cycle: `prepare` builds the problem (timed by the harness as build time),
-//! `plan` solves it within `PlanInput::time_limit_s`, warm-started from the
-//! previous plan's gear schedule shifted to this cycle. If the input is bad or no
+//! `plan` solves it within `PlanInput::time_limit_s`: the root relaxation first
+//! (every outcome carries a certified bound), then dives from the previous
+//! plan's gear schedule shifted to this cycle, the gear schedules `dp-mpc`
+//! paper-fit and `relaxed-nmpc` choose on the same input, and the engaged gear
+//! held; the best of
+//! these is polished gear by gear ([`crate::mpc::seeds`]), then the tree runs
+//! until the budget ends. The plan is the best incumbent on the MIQP's own
+//! objective, so never worse than any seed that produced a feasible plan. If the input is bad or no
 //! incumbent is found, the plan is the safe fallback of
 //! [`crate::mpc::solution::fallback_plan`] and its status says why: `Fallback`
 //! for bad input (with `extra["bad_input"] = 1`), otherwise the solver's status
 //! (`Infeasible`, `NumericalFailure`, `TimeLimit` without incumbent).
 
+use crate::mpc::seeds::ScheduleSeed;
 use crate::mpc::shifting::build_shift_aware;
 use crate::mpc::solution::{base_stats, fallback_plan};
 use crate::mpc::solve::{solve_cycle, warm_starts, PreviousPlan};
@@ -23,11 +30,20 @@ pub struct Miqp {
     shifts: ShiftMemory,
     /// The last problem solved (for export and inspection).
     last: Option<MpcProblem>,
+    /// The schedule seeds `settings.seeds` turns on ([`crate::mpc::seeds`]).
+    seeds: Vec<ScheduleSeed>,
+    /// Seeds turned on that could not be built for these settings (e.g. a
+    /// horizon `dp-mpc` cannot stage); each cycle says so in
+    /// `extra["seeds_unavailable"]`.
+    seeds_unavailable: usize,
 }
 
 impl Miqp {
     pub fn new(settings: MpcSettings) -> Self {
+        let (seeds, unavailable) = ScheduleSeed::all(&settings);
         Miqp {
+            seeds,
+            seeds_unavailable: unavailable.len(),
             settings,
             prepared: None,
             prev: None,
@@ -68,6 +84,12 @@ impl Default for Miqp {
 
 impl Strategy for Miqp {
     fn prepare(&mut self, input: &PlanInput<'_>) {
+        // A single gear has no schedule to seed.
+        if input.vehicle.n_gears() > 1 {
+            for seed in &mut self.seeds {
+                seed.prepare(input);
+            }
+        }
         self.prepared = Some((input.ego.time_s, self.build(input)));
     }
 
@@ -97,10 +119,35 @@ impl Strategy for Miqp {
                 );
             }
         };
-        let starts = warm_starts(&mp, s, self.prev.as_ref());
+        let mut starts = warm_starts(&mp, s, self.prev.as_ref());
+        // After the previous plan (usually the better start), before the
+        // constant gears.
+        let mut at = usize::from(s.warm_start && self.prev.is_some()).min(starts.len());
+        let mut seeded: Vec<(&'static str, usize)> = vec![];
+        if mp.layout.n_gears > 1 {
+            for seed in &mut self.seeds {
+                if let Some(g) = seed.schedule(input, n) {
+                    starts.insert(at, mp.layout.gear_restriction(&g));
+                    seeded.push((seed.name(), at));
+                    at += 1;
+                }
+            }
+        }
         let sol = solve_cycle(&mp, input.vehicle, s, input.time_limit_s, &starts);
         let plan = match sol.plan {
-            Some(p) => {
+            Some(mut p) => {
+                // Which start each seed was (`incumbent_source` names the
+                // start that won).
+                for (name, k) in &seeded {
+                    p.stats
+                        .extra
+                        .insert(format!("seed_start_{name}"), *k as f64);
+                }
+                if self.seeds_unavailable > 0 {
+                    p.stats
+                        .extra
+                        .insert("seeds_unavailable".into(), self.seeds_unavailable as f64);
+                }
                 self.prev = Some(PreviousPlan {
                     t0_s: input.ego.time_s,
                     dt_s: dt,

@@ -211,3 +211,107 @@ fn check_against_enumeration(
     }
     Ok(())
 }
+
+/// Every set of `p` fixed to the choice `pick` (SOS1: member `pick % n`; SOS2:
+/// the pair starting there): a restriction whose relaxation is integral.
+fn full_restriction(p: &Problem, pick: &[f64]) -> bnb::Restriction {
+    let mut r = vec![];
+    for (k, s) in p.sets.iter().enumerate() {
+        let n = s.vars.len();
+        let u = pick[k % pick.len()];
+        let keep: Vec<usize> = match s.kind {
+            SosKind::Sos1 => vec![((u * n as f64) as usize).min(n - 1)],
+            SosKind::Sos2 => {
+                let i = ((u * (n - 1) as f64) as usize).min(n - 2);
+                vec![i, i + 1]
+            }
+        };
+        for (pos, &j) in s.vars.iter().enumerate() {
+            if !keep.contains(&pos) {
+                r.push((j, 0.0, 0.0));
+            }
+        }
+        if s.kind == SosKind::Sos1 {
+            // Integer members: the kept one at 1 (the sum row would force it).
+            r.push((s.vars[keep[0]], 1.0, 1.0));
+        }
+    }
+    r
+}
+
+/// The objective of restriction `r`'s relaxation when it is integral.
+fn restricted_objective(p: &Problem, r: &bnb::Restriction) -> Option<f64> {
+    let mut be = ClarabelBackend::new(p, ClarabelOptions::default()).unwrap();
+    let mut lb: Vec<f64> = p.vars.iter().map(|v| v.lb).collect();
+    let mut ub: Vec<f64> = p.vars.iter().map(|v| v.ub).collect();
+    for &(j, l, u) in r {
+        lb[j] = lb[j].max(l);
+        ub[j] = ub[j].min(u);
+    }
+    let res = be.solve(&lb, &ub, 10.0);
+    (res.status == RelaxStatus::Solved && p.is_integral(&res.x, 1e-6, 1e-6))
+        .then_some(res.objective)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+    /// However little the search may do (a single node), the outcome is never
+    /// worse than a seed that yields an integral plan, and its certified gap
+    /// is never smaller than the true gap to the enumerated optimum.
+    #[test]
+    fn seeds_are_never_lost_and_the_gap_is_certified(
+        seed in proptest::collection::vec(0.0f64..1.0, 16),
+        pick in proptest::collection::vec(0.0f64..1.0, 4),
+        n_sets in 1usize..4,
+        max_nodes in 0u64..3,
+    ) {
+        let p = random_problem(&seed, n_sets);
+        let Some(best) = enumerate(&p) else { return Ok(()) };
+        let start = full_restriction(&p, &pick);
+        let seeded = restricted_objective(&p, &start);
+        let s = BnbSettings { max_nodes, ..Default::default() };
+        let mut be = ClarabelBackend::new(&p, ClarabelOptions::default()).unwrap();
+        let out = bnb::solve(&p, &mut be, &s, std::slice::from_ref(&start));
+        let tol = 1e-6 * best.abs().max(1.0);
+        prop_assert!(out.bound <= best + tol, "bound {} above the optimum {}", out.bound, best);
+        prop_assert!(out.bound.is_finite(), "the root is solved first, so the bound is finite");
+        if let Some(f_seed) = seeded {
+            let f = out.objective.expect("a seed with an integral plan gives an incumbent");
+            prop_assert!(f <= f_seed + tol, "incumbent {} worse than its seed {}", f, f_seed);
+        }
+        if let (Some(f), Some(gap)) = (out.objective, out.gap) {
+            let true_gap = (f - best) / f.abs().max(1.0);
+            prop_assert!(gap + 1e-6 >= true_gap, "certified gap {} below the true gap {}", gap, true_gap);
+        }
+    }
+
+    /// A polisher's dive is kept only when it improves the incumbent: one that
+    /// proposes a worse restriction leaves the outcome as good as without it.
+    #[test]
+    fn polishing_never_makes_the_incumbent_worse(
+        seed in proptest::collection::vec(0.0f64..1.0, 16),
+        pick in proptest::collection::vec(0.0f64..1.0, 4),
+        other in proptest::collection::vec(0.0f64..1.0, 4),
+        n_sets in 1usize..4,
+    ) {
+        let p = random_problem(&seed, n_sets);
+        let start = full_restriction(&p, &pick);
+        let proposal = full_restriction(&p, &other);
+        let s = BnbSettings { max_nodes: 0, root_dive: false, ..Default::default() };
+        let mut be = ClarabelBackend::new(&p, ClarabelOptions::default()).unwrap();
+        let plain = bnb::solve(&p, &mut be, &s, std::slice::from_ref(&start));
+        let mut calls = 0;
+        let mut polisher = |_: &[f64]| {
+            calls += 1;
+            (calls == 1).then(|| proposal.clone())
+        };
+        let polished = bnb::solve_with(&p, &mut be, &s, std::slice::from_ref(&start), Some(&mut polisher));
+        if let Some(f) = plain.objective {
+            let g = polished.objective.expect("the seed's incumbent stays");
+            prop_assert!(g <= f + 1e-9 * f.abs().max(1.0), "polished {} worse than {}", g, f);
+            if let Some(fp) = restricted_objective(&p, &proposal) {
+                prop_assert!(g <= fp + 1e-6 * fp.abs().max(1.0), "polished {} worse than its proposal {}", g, fp);
+            }
+        }
+    }
+}

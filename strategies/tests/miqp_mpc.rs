@@ -214,3 +214,95 @@ fn single_speed_vehicle_plans() {
     assert!(plan.status.is_success(), "{:?}", plan.status);
     assert!(plan.gear.iter().all(|&g| g == 0));
 }
+
+/// Polishing picks, step by step, the admissible gear with the lowest P_drv fit
+/// at the incumbent's wheel speed and force, keeps the gear on ties, and says
+/// `None` exactly when no step has a cheaper gear.
+#[test]
+fn polish_picks_the_cheapest_admissible_gear_per_step() {
+    use ecoshift_strategies::mpc::seeds::polish;
+    let veh = vehicle("three-speed.toml");
+    let pf = veh.power_fit;
+    for (v, a, start) in [(9.0, -0.2, 0), (12.0, 0.5, 2), (6.0, 1.0, 0)] {
+        let l = lead(3.0, 130.0, v, 100);
+        let s = MpcSettings::builder().horizon_s(2.0).build().unwrap();
+        let inp = input(ego(v, a, start), &l, &veh, 30.0);
+        let mp = build(&inp, &s).unwrap();
+        let lay = &mp.layout;
+        let x = solve_cycle(
+            &mp,
+            &veh,
+            &s,
+            30.0,
+            &[lay.gear_restriction(&vec![start; lay.n])],
+        )
+        .outcome
+        .x
+        .expect("an incumbent");
+        let gears = lay.gears(&x);
+        let expected: Vec<usize> = (0..lay.n)
+            .map(|k| {
+                let g = gears[k];
+                let cost = |to: usize| {
+                    let r = veh.ratio(to) / veh.ratio(g);
+                    pf.eval(x[lay.w[k]] * r, x[lay.t[k]] / r)
+                };
+                let mut best = g;
+                for alt in (0..lay.n_gears).filter(|&h| lay.admissible[k][h]) {
+                    if cost(alt) < cost(best) - 1e-9 {
+                        best = alt;
+                    }
+                }
+                best
+            })
+            .collect();
+        let got = polish(&mp, &veh, &x);
+        if expected == gears {
+            assert_eq!(got, None, "v {v}: nothing cheaper, nothing proposed");
+        } else {
+            assert_eq!(got, Some(expected), "v {v}: the cheapest admissible gears");
+        }
+    }
+}
+
+/// The MIQP's plan is never worse on its own objective than the plan the
+/// `dp-mpc` paper-fit seed alone leads to, even when the search may do no more
+/// than its seeds (no tree nodes).
+#[test]
+fn miqp_plan_is_never_worse_than_its_dp_seed() {
+    use ecoshift_strategies::bnb;
+    use ecoshift_strategies::mpc::seeds::ScheduleSeed;
+    let veh = vehicle("three-speed.toml");
+    let l = lead(3.0, 135.0, 9.0, 100);
+    let mut s = MpcSettings::default();
+    s.bnb.max_nodes = 0;
+    let inp = input(ego(9.0, 0.2, 0), &l, &veh, 60.0);
+    let mp = build(&inp, &s).unwrap();
+    let mut seed = ScheduleSeed::dp_mpc(&s).unwrap();
+    seed.prepare(&inp);
+    let schedule = seed.schedule(&inp, mp.layout.n).expect("a DP schedule");
+    let mut be = ClarabelBackend::new(&mp.problem, s.clarabel).unwrap();
+    let mut alone = s.bnb.clone();
+    alone.time_limit_s = 60.0;
+    let dp_only = bnb::solve(
+        &mp.problem,
+        &mut be,
+        &alone,
+        &[mp.layout.gear_restriction(&schedule)],
+    );
+    let f_dp = dp_only.objective.expect("the DP schedule dives to a plan");
+    let mut m = Miqp::new(s);
+    m.prepare(&inp);
+    let plan = m.plan(&inp);
+    let f = plan.stats.objective.expect("a plan with an objective");
+    assert!(
+        f <= f_dp + 1e-6 * f_dp.abs().max(1.0),
+        "miqp {f} worse than its dp seed {f_dp}"
+    );
+    assert!(
+        plan.stats.extra.contains_key("seed_start_dp-mpc"),
+        "the seed was used"
+    );
+    let gap = plan.stats.mip_gap.expect("a certified gap");
+    assert!(gap.is_finite() && gap >= 0.0);
+}

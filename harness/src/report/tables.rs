@@ -3,7 +3,7 @@
 
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
-use crate::metrics::percentile;
+use crate::metrics::{percentile, GapStats};
 use crate::runner::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::BTreeMap;
@@ -111,8 +111,10 @@ pub fn shifted_geomean(xs: &[f64], s: f64) -> f64 {
 }
 
 pub fn solve_time(data: &ReportData) -> String {
-    let mut md = String::from("## Solve time\n\nWall time of `Strategy::plan` only (problem building is timed separately), one core per run. Shifted geometric mean with a 10 ms shift. Budget: 1 s per cycle.\n\n| strategy | vehicle | cycles | mean ms | p50 | p95 | p99 | max | sgm10 | build mean ms | over budget | statuses |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    let mut md = String::from("## Solve time\n\nWall time of `Strategy::plan` only (problem building is timed separately), one core per run. Shifted geometric mean with a 10 ms shift. Budget: 1 s per cycle.\n\nCertified gap: the plan's relative gap to its proven bound, (objective − bound) / max(|objective|, 1), for branch-and-bound strategies (p50 / p90 / max over cycles).\n\n| strategy | vehicle | cycles | mean ms | p50 | p95 | p99 | max | sgm10 | build mean ms | over budget | certified gap p50 / p90 / max | statuses |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n");
     let Some(c) = &data.cycles else { return md };
+    // Older results have no gap column; their gaps read as absent.
+    let gaps = f64_col(c, "mip_gap").unwrap_or_default();
     let (Ok(keys), Ok(solve), Ok(build), Ok(status)) = (
         str_col(c, "key"),
         f64_col(c, "solve_s"),
@@ -122,8 +124,8 @@ pub fn solve_time(data: &ReportData) -> String {
         return md;
     };
     let by_key: BTreeMap<&str, &RunRow> = data.rows.iter().map(|r| (r.key.as_str(), r)).collect();
-    let mut g: BTreeMap<(String, String), (Vec<f64>, Vec<f64>, BTreeMap<String, usize>)> =
-        BTreeMap::new();
+    type Group = (Vec<f64>, Vec<f64>, BTreeMap<String, usize>, Vec<f64>);
+    let mut g: BTreeMap<(String, String), Group> = BTreeMap::new();
     for i in 0..keys.len() {
         let Some(r) = by_key.get(keys[i].as_str()) else {
             continue;
@@ -132,9 +134,20 @@ pub fn solve_time(data: &ReportData) -> String {
         e.0.push(solve[i] * 1e3);
         e.1.push(build[i] * 1e3);
         *e.2.entry(status[i].clone()).or_default() += 1;
+        if let Some(&gap) = gaps.get(i) {
+            e.3.push(gap);
+        }
     }
-    for ((s, v), (mut t, b, st)) in g {
+    for ((s, v), (mut t, b, st, gp)) in g {
         t.sort_by(f64::total_cmp);
+        let gap = GapStats::of(gp).map_or("-".to_owned(), |g| {
+            format!(
+                "{:.2} / {:.2} / {:.2} %",
+                100.0 * g.p50,
+                100.0 * g.p90,
+                100.0 * g.max
+            )
+        });
         let over = t.iter().zip(&b).filter(|(x, y)| *x + *y > 1000.0).count();
         let stat = st
             .iter()
@@ -143,7 +156,7 @@ pub fn solve_time(data: &ReportData) -> String {
             .join(", ");
         let _ = writeln!(
             md,
-            "| {s} | {v} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {over} | {stat} |",
+            "| {s} | {v} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {over} | {gap} | {stat} |",
             t.len(),
             t.iter().sum::<f64>() / t.len() as f64,
             percentile(&t, 0.5),

@@ -15,7 +15,7 @@ pub mod tree;
 
 pub use relax::{ClarabelBackend, ClarabelOptions, RelaxResult, RelaxStatus, RelaxationBackend};
 pub use relax_qp::QpRelaxation;
-pub use tree::solve;
+pub use tree::{solve, solve_with, Polisher};
 
 use serde::{Deserialize, Serialize};
 
@@ -109,7 +109,7 @@ pub struct BnbOutcome {
     pub iterations: u64,
     /// Relaxations the backend failed on (their subtrees keep the parent bound).
     pub failed_relaxations: u64,
-    /// Which source produced the final incumbent: "start-k", "root-dive", "tree",
-    /// "dive".
+    /// Which source produced the final incumbent: "start-k", "polish",
+    /// "root-dive", "tree".
     pub incumbent_source: Option<String>,
 }

@@ -1,9 +1,11 @@
 //! The branch-and-bound search.
 //!
-//! Order of work: (1) a dive from every caller-supplied start restriction (e.g.
-//! the previous plan's gear schedule shifted by one second, each constant gear);
-//! (2) the root relaxation and a dive from it; (3) the tree, depth-first until an
-//! incumbent exists and best-bound afterwards. A dive solves the relaxation,
+//! Order of work: (1) the root relaxation, so that whatever the time limit cuts
+//! off, the outcome carries a certified lower bound and hence a gap; (2) a dive
+//! from every caller-supplied start restriction (e.g. the previous plan's gear
+//! schedule shifted by one second, the gear schedule of a heuristic, each
+//! constant gear); (3) a dive continued from the root's solution; (4) the tree,
+//! depth-first until an incumbent exists and best-bound afterwards. A dive solves the relaxation,
 //! fixes every violated set to the segment around its weighted mean (SOS2), its
 //! largest member (SOS1), and rounds integers, then re-solves; any integral
 //! relaxation solution is an incumbent. A node is pruned when its valid lower
@@ -150,14 +152,28 @@ impl Search<'_> {
 
     /// Dive from a restriction; returns the first relaxation's result.
     fn dive(&mut self, start: &Restriction, source: &str) -> Option<RelaxResult> {
+        self.dive_from(start, None, source)
+    }
+
+    /// Dive from a restriction whose relaxation may already be solved (`solved`);
+    /// returns the first relaxation's result.
+    fn dive_from(
+        &mut self,
+        start: &Restriction,
+        mut solved: Option<RelaxResult>,
+        source: &str,
+    ) -> Option<RelaxResult> {
         let mut ov = start.clone();
         let mut first = None;
         for _ in 0..=self.s.dive_rounds {
-            if self.out_of_time() {
-                break;
-            }
-            let (lb, ub) = self.bounds(&ov);
-            let r = self.relax(&lb, &ub);
+            let r = match solved.take() {
+                Some(r) => r,
+                None if self.out_of_time() => break,
+                None => {
+                    let (lb, ub) = self.bounds(&ov);
+                    self.relax(&lb, &ub)
+                }
+            };
             if r.status != RelaxStatus::Solved {
                 break;
             }
@@ -175,6 +191,11 @@ impl Search<'_> {
     }
 }
 
+/// Maps an incumbent to a restriction worth diving from (e.g. its gears
+/// re-chosen step by step), or `None` when it has nothing to offer; called
+/// again after every improvement it brings (it bounds its own rounds).
+pub type Polisher<'a> = &'a mut dyn FnMut(&[f64]) -> Option<Restriction>;
+
 /// Solve `p` by branch-and-bound. `starts` are restrictions to dive from before
 /// the tree (each yields an incumbent if its dive ends integral).
 pub fn solve(
@@ -182,6 +203,18 @@ pub fn solve(
     backend: &mut dyn RelaxationBackend,
     s: &BnbSettings,
     starts: &[Restriction],
+) -> BnbOutcome {
+    solve_with(p, backend, s, starts, None)
+}
+
+/// [`solve`] with a polisher: after the start dives, the incumbent is
+/// polished (a dive from `polish(x)`) while that improves it.
+pub fn solve_with(
+    p: &Problem,
+    backend: &mut dyn RelaxationBackend,
+    s: &BnbSettings,
+    starts: &[Restriction],
+    mut polish: Option<Polisher<'_>>,
 ) -> BnbOutcome {
     let deadline = (s.time_limit_s.is_finite())
         .then(|| Instant::now() + Duration::from_secs_f64(s.time_limit_s.max(0.0)));
@@ -198,15 +231,40 @@ pub fn solve(
         failed: 0,
         timed_out: false,
     };
-    for (k, st) in starts.iter().enumerate() {
-        if q.out_of_time() {
-            break;
+    let root = {
+        let (lb, ub) = (q.root_lb.clone(), q.root_ub.clone());
+        q.relax(&lb, &ub)
+    };
+    if root.status != RelaxStatus::Infeasible {
+        for (k, st) in starts.iter().enumerate() {
+            if q.out_of_time() {
+                break;
+            }
+            q.dive(st, &format!("start-{k}"));
         }
-        q.dive(st, &format!("start-{k}"));
+        while let (Some(f), Some((best, x, _))) = (polish.as_mut(), q.inc.as_ref()) {
+            let best = *best;
+            let Some(restriction) = f(x) else { break };
+            if q.out_of_time() {
+                break;
+            }
+            q.dive(&restriction, "polish");
+            if q.inc.as_ref().map_or(true, |(g, _, _)| *g >= best) {
+                break;
+            }
+        }
     }
+    // The root node carries its bound even if the time runs out before the
+    // tree reaches it, so the outcome's gap stays certified.
+    let root_bound = match root.status {
+        RelaxStatus::Solved => root.lower_bound,
+        RelaxStatus::Infeasible => f64::INFINITY,
+        RelaxStatus::Failed | RelaxStatus::TimeLimit => f64::NEG_INFINITY,
+    };
+    let mut root = Some(root);
     let mut open: Vec<Node> = vec![Node {
         overrides: vec![],
-        bound: f64::NEG_INFINITY,
+        bound: root_bound,
         depth: 0,
     }];
     // Bounds of subtrees we gave up on (failed relaxations) or pruned by the gap.
@@ -243,13 +301,12 @@ pub fn solve(
         }
         nodes += 1;
         let (lb, ub) = q.bounds(&node.overrides);
-        let r = if node.depth == 0 && s.root_dive {
-            match q.dive(&node.overrides, "root-dive") {
-                Some(r) => r,
-                None => q.relax(&lb, &ub),
-            }
-        } else {
-            q.relax(&lb, &ub)
+        let r = match root.take() {
+            Some(r) if s.root_dive && r.status == RelaxStatus::Solved => q
+                .dive_from(&node.overrides, Some(r.clone()), "root-dive")
+                .unwrap_or(r),
+            Some(r) => r,
+            None => q.relax(&lb, &ub),
         };
         match r.status {
             RelaxStatus::Infeasible => continue,

@@ -5,6 +5,8 @@
 //! * [`builder`]: plan input → sparse MIQP ([`crate::milp::Problem`]).
 //! * [`layout`]: where each quantity lives; gear-schedule restrictions.
 //! * [`solve`]: one cycle's solve by branch-and-bound, with warm starts.
+//! * [`seeds`]: incumbent seeds (the `dp-mpc` paper-fit gear schedule, gear
+//!   polishing).
 //! * [`solution`]: plan extraction, McCormick gap, slack statistics, fallback.
 //! * [`shifting`]: shift penalty and minimum dwell (rows added to a built problem),
 //!   with [`shift_memory`] (the gear commanded and the last change, across cycles).
@@ -13,6 +15,7 @@
 pub mod builder;
 pub mod layout;
 pub mod reach;
+pub mod seeds;
 pub mod settings;
 pub mod shift_memory;
 pub mod shifting;

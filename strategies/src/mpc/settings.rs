@@ -6,6 +6,7 @@
 //! miss costs `w0`, 1 m/s² held for 1 s costs `w2`, a 1 m slack for one step
 //! costs `w_max`/`w_min`). The paper publishes none of these values.
 
+use super::seeds::SeedSettings;
 use super::shifting::ShiftSettings;
 use crate::bnb::{BnbSettings, ClarabelOptions};
 use crate::qp::{QpBackendKind, QpOptions};
@@ -215,6 +216,10 @@ pub struct MpcSettings {
     /// Shift penalty and minimum dwell ([`super::shifting`]); default none (paper).
     #[serde(default)]
     pub gear_change: ShiftSettings,
+    /// Incumbent seeds of `miqp` ([`super::seeds`]): the `dp-mpc` paper-fit gear
+    /// schedule and per-step gear polishing; ignored by `enum`.
+    #[serde(default)]
+    pub seeds: SeedSettings,
 }
 
 impl Default for MpcSettings {
@@ -248,6 +253,7 @@ impl Default for MpcSettings {
             fixed_gear_starts_when_warm: false,
             shift_s: LoopGrid::PAPER.control_period_s,
             gear_change: ShiftSettings::default(),
+            seeds: SeedSettings::default(),
         }
     }
 }
@@ -333,4 +339,4 @@ setters!(horizon_s: f64, dt_s: f64, w0: f64, w1: f64, w2: f64, w_max: f64, w_min
     h_min_s: f64, n_breakpoints: usize, slack_cap_m: Option<f64>, formulation: Formulation,
     bnb: BnbSettings, clarabel: ClarabelOptions, relaxation_backend: QpBackendKind,
     qp: QpOptions, warm_start: bool, fixed_gear_starts: bool, fixed_gear_starts_when_warm: bool,
-    shift_s: f64, gear_change: ShiftSettings);
+    shift_s: f64, gear_change: ShiftSettings, seeds: SeedSettings);

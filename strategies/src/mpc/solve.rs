@@ -105,7 +105,17 @@ pub fn solve_cycle(
         Ok(b) => b,
         Err(e) => return empty(BnbStatus::NumericalFailure, Some(e)),
     };
-    let out = bnb::solve(&mp.problem, backend.as_mut(), &bs, starts);
+    let mut rounds = 0;
+    let mut polisher = |x: &[f64]| {
+        if rounds >= s.seeds.polish_rounds {
+            return None;
+        }
+        rounds += 1;
+        super::seeds::polish(mp, veh, x).map(|g| mp.layout.gear_restriction(&g))
+    };
+    let polish: Option<bnb::Polisher<'_>> =
+        (mp.layout.n_gears > 1 && s.seeds.polish_rounds > 0).then_some(&mut polisher);
+    let out = bnb::solve_with(&mp.problem, backend.as_mut(), &bs, starts, polish);
     let cfg = &veh.config;
     let pf = veh.power_fit;
     let (plan, diag) = match &out.x {
@@ -124,6 +134,7 @@ pub fn solve_cycle(
                 let code = match src.as_str() {
                     "root-dive" => -1.0,
                     "tree" => -2.0,
+                    "polish" => -4.0,
                     other => other.trim_start_matches("start-").parse().unwrap_or(-3.0),
                 };
                 p.stats.extra.insert("incumbent_source".into(), code);
