@@ -37,14 +37,19 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let vehicle = args.next().unwrap_or_else(|| "three-speed".into());
     let budget: f64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let mut json = serde_json::to_value(MpcSettings::default()).expect("settings as JSON");
-    if let Ok(patch) = std::env::var("MIQP_SETTINGS") {
-        merge(
-            &mut json,
-            serde_json::from_str(&patch).expect("MIQP_SETTINGS: JSON"),
-        );
-    }
-    let settings: MpcSettings = serde_json::from_value(json).expect("MIQP_SETTINGS: settings");
+    let settings = match std::env::var("MIQP_SETTINGS") {
+        Err(_) => MpcSettings::default(),
+        Ok(patch) => {
+            let mut json = serde_json::to_value(MpcSettings::default()).expect("settings as JSON");
+            // JSON has no infinity: the unlimited B&B clock reads back as null.
+            json["bnb"]["time_limit_s"] = 1e9.into();
+            merge(
+                &mut json,
+                serde_json::from_str(&patch).expect("MIQP_SETTINGS: JSON"),
+            );
+            serde_json::from_value(json).expect("MIQP_SETTINGS: settings")
+        }
+    };
     let veh = Vehicle::load(&root.join(format!("vehicles/{vehicle}.toml"))).expect("vehicle");
     let cycles = read_dir(&root.join("benches/instances")).expect("instances");
     println!("| id | status | objective | gap % | nodes | relax | solve ms | relax/s |");

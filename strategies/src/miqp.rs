@@ -94,6 +94,8 @@ impl Strategy for Miqp {
     }
 
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
+        // The budget covers the seeds' own solves too.
+        let started = std::time::Instant::now();
         let s = &self.settings;
         let (n, dt) = (s.steps(), s.dt_s);
         let built = match self.prepared.take() {
@@ -133,7 +135,8 @@ impl Strategy for Miqp {
                 }
             }
         }
-        let sol = solve_cycle(&mp, input.vehicle, s, input.time_limit_s, &starts);
+        let left = input.time_limit_s - started.elapsed().as_secs_f64();
+        let sol = solve_cycle(&mp, input.vehicle, s, left, &starts);
         let plan = match sol.plan {
             Some(mut p) => {
                 // Which start each seed was (`incumbent_source` names the
