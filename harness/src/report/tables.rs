@@ -84,9 +84,10 @@ fn pct(x: f64, reference: f64) -> String {
 
 pub fn energy(data: &ReportData) -> String {
     let mut md = String::from("## Energy\n\nBattery terminal energy measured on the plant, distance-weighted over a suite's runs. Savings are relative differences in Wh/km (negative = less energy), always over the same scenarios as the row (a `-` means the reference did not run on all of them). The paper's comparison is the 3-speed eco-driving MPC against the single-speed `nmpc`. *Gap to dp*: energy above the offline DP optimum (an oracle with the true lead) on the same scenarios and vehicle.\n\n");
-    md.push_str("| suite | strategy | vehicle | predictor | runs | Wh/km | mean dSOC % | vs single-speed nmpc | vs follower (same vehicle) | 3-speed vs 1-speed (same strategy) | gap to dp |\n|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    md.push_str("| suite | strategy | vehicle | predictor | runs | Wh/km | shifts/km | mean dSOC % | vs single-speed nmpc | vs follower (same vehicle) | 3-speed vs 1-speed (same strategy) | gap to dp |\n|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for ((suite, strat, veh, pred), rs) in groups(&data.rows) {
         let w = wh_per_km(&rs);
+        let shifts = shifts_per_km(&rs);
         let dsoc = rs.iter().map(|r| r.metrics.delta_soc).sum::<f64>() / rs.len() as f64;
         let scen: Vec<&str> = rs.iter().map(|r| r.scenario.as_str()).collect();
         let vs =
@@ -99,10 +100,16 @@ pub fn energy(data: &ReportData) -> String {
             "-".into()
         };
         let dp_gap = gap_to_dp(data, &rs).map_or("-".into(), |g| format!("{:+.2} %", 100.0 * g));
-        let _ = writeln!(md, "| {suite} | {strat} | {veh} | {pred} | {} | {w:.1} | {:.3} | {vs_nmpc} | {vs_fol} | {vs_one} | {dp_gap} |", rs.len(), 100.0 * dsoc);
+        let _ = writeln!(md, "| {suite} | {strat} | {veh} | {pred} | {} | {w:.1} | {shifts:.1} | {:.3} | {vs_nmpc} | {vs_fol} | {vs_one} | {dp_gap} |", rs.len(), 100.0 * dsoc);
     }
     md.push('\n');
     md
+}
+
+/// Gear changes per km over the runs (distance-weighted, as Wh/km).
+pub fn shifts_per_km(rs: &[&RunRow]) -> f64 {
+    let km: f64 = rs.iter().map(|r| r.metrics.distance_m / 1000.0).sum();
+    rs.iter().map(|r| r.metrics.gear_shifts as f64).sum::<f64>() / km
 }
 
 /// Shifted geometric mean with shift `s` (same unit as the data).
@@ -228,4 +235,58 @@ fn gap_to_dp(data: &ReportData, rs: &[&RunRow]) -> Option<f64> {
         e_dp += dp.metrics.energy_wh;
     }
     (e_dp > 0.0).then(|| e / e_dp - 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::test_rows::{data, row};
+    use polars::prelude::*;
+
+    #[test]
+    fn solve_time_gives_the_certified_gap_of_bnb_strategies_only() {
+        let mut d = data(vec![
+            row("miqp", "s/r", THREE_SPEED, 1000.0, 190.0),
+            row("nmpc", "s/r", THREE_SPEED, 5.0, 185.0),
+        ]);
+        let (m, n) = ("s/r__miqp__three-speed", "s/r__nmpc__three-speed");
+        d.cycles = Some(
+            df!(
+                "key" => [m, m, m, m, n],
+                "solve_s" => [1.0, 1.0, 1.0, 1.0, 0.005],
+                "build_s" => [0.0, 0.0, 0.0, 0.0, 0.0],
+                "status" => ["time-limit", "time-limit", "time-limit", "time-limit", "optimal"],
+                "mip_gap" => [Some(0.002), Some(0.004), Some(0.2), None, None],
+            )
+            .unwrap(),
+        );
+        let md = solve_time(&d);
+        let line = |who: &str| {
+            md.lines()
+                .find(|l| l.starts_with(&format!("| {who} ")))
+                .unwrap()
+                .to_owned()
+        };
+        assert!(
+            line("miqp").contains("| 0.40 / 20.00 / 20.00 % |"),
+            "{}",
+            line("miqp")
+        );
+        assert!(line("nmpc").contains("| - |"), "{}", line("nmpc"));
+        // Results without the column still report.
+        d.cycles = Some(d.cycles.take().unwrap().drop("mip_gap").unwrap());
+        assert!(solve_time(&d).contains("| miqp "));
+    }
+
+    #[test]
+    fn energy_gives_shifts_per_km() {
+        let mut a = row("miqp", "s/a", THREE_SPEED, 1000.0, 190.0);
+        a.metrics.gear_shifts = 30;
+        let mut b = row("miqp", "s/b", THREE_SPEED, 1000.0, 190.0);
+        b.metrics.gear_shifts = 10;
+        let md = energy(&data(vec![a, b]));
+        let line = md.lines().find(|l| l.starts_with("| s | miqp ")).unwrap();
+        // 40 shifts over 2 km.
+        assert!(line.contains("| 190.0 | 20.0 |"), "{line}");
+    }
 }
