@@ -6,10 +6,10 @@
 //! (every outcome carries a certified bound), then dives from the previous
 //! plan's gear schedule shifted to this cycle, the gear schedules `dp-mpc`
 //! paper-fit and `relaxed-nmpc` choose on the same input, and the engaged gear
-//! held; the best of
-//! these is polished gear by gear ([`crate::mpc::seeds`]), then the tree runs
-//! until the budget ends. The plan is the best incumbent on the MIQP's own
-//! objective, so never worse than any seed that produced a feasible plan. If the input is bad or no
+//! held; the best of these is polished gear by gear ([`crate::mpc::seeds`]),
+//! then the tree runs until the budget (which the seeds' solves count against)
+//! ends. The plan is the best incumbent on the MIQP's own objective, so never
+//! worse than any seed that produced a feasible plan. If the input is bad or no
 //! incumbent is found, the plan is the safe fallback of
 //! [`crate::mpc::solution::fallback_plan`] and its status says why: `Fallback`
 //! for bad input (with `extra["bad_input"] = 1`), otherwise the solver's status
@@ -18,7 +18,7 @@
 use crate::mpc::seeds::ScheduleSeed;
 use crate::mpc::shifting::build_shift_aware;
 use crate::mpc::solution::{base_stats, fallback_plan};
-use crate::mpc::solve::{solve_cycle, warm_starts, PreviousPlan};
+use crate::mpc::solve::{solve_cycle, warm_starts_seeded, PreviousPlan};
 use crate::mpc::{BuildError, MpcProblem, MpcSettings, ShiftMemory};
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStatus, Strategy};
 
@@ -121,30 +121,25 @@ impl Strategy for Miqp {
                 );
             }
         };
-        let mut starts = warm_starts(&mp, s, self.prev.as_ref());
-        // After the previous plan (usually the better start), before the
-        // constant gears.
-        let mut at = usize::from(s.warm_start && self.prev.is_some()).min(starts.len());
-        let mut seeded: Vec<(&'static str, usize)> = vec![];
-        if mp.layout.n_gears > 1 {
-            for seed in &mut self.seeds {
-                if let Some(g) = seed.schedule(input, n) {
-                    starts.insert(at, mp.layout.gear_restriction(&g));
-                    seeded.push((seed.name(), at));
-                    at += 1;
-                }
-            }
-        }
+        // A single gear has no schedule to seed.
+        let (names, schedules): (Vec<&'static str>, Vec<Vec<usize>>) = if mp.layout.n_gears > 1 {
+            self.seeds
+                .iter_mut()
+                .filter_map(|seed| Some((seed.name(), seed.schedule(input, n)?)))
+                .unzip()
+        } else {
+            (vec![], vec![])
+        };
+        let (starts, first_seed) = warm_starts_seeded(&mp, s, self.prev.as_ref(), &schedules);
         let left = input.time_limit_s - started.elapsed().as_secs_f64();
         let sol = solve_cycle(&mp, input.vehicle, s, left, &starts);
         let plan = match sol.plan {
             Some(mut p) => {
                 // Which start each seed was (`incumbent_source` names the
                 // start that won).
-                for (name, k) in &seeded {
-                    p.stats
-                        .extra
-                        .insert(format!("seed_start_{name}"), *k as f64);
+                for (k, name) in names.iter().enumerate() {
+                    let at = (first_seed + k) as f64;
+                    p.stats.extra.insert(format!("seed_start_{name}"), at);
                 }
                 if self.seeds_unavailable > 0 {
                     p.stats

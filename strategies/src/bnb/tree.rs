@@ -4,8 +4,9 @@
 //! off, the outcome carries a certified lower bound and hence a gap; (2) a dive
 //! from every caller-supplied start restriction (e.g. the previous plan's gear
 //! schedule shifted by one second, the gear schedule of a heuristic, each
-//! constant gear); (3) a dive continued from the root's solution; (4) the tree,
-//! depth-first until an incumbent exists and best-bound afterwards. A dive solves the relaxation,
+//! constant gear), then the caller's polisher on the incumbent; (3) a dive
+//! continued from the root's solution; (4) the tree, depth-first until an
+//! incumbent exists and best-bound afterwards. A dive solves the relaxation,
 //! fixes every violated set to the segment around its weighted mean (SOS2), its
 //! largest member (SOS1), and rounds integers, then re-solves; any integral
 //! relaxation solution is an incumbent. A node is pruned when its valid lower
@@ -302,9 +303,10 @@ pub fn solve_with(
         nodes += 1;
         let (lb, ub) = q.bounds(&node.overrides);
         let r = match root.take() {
+            // A dive handed a solved relaxation returns it as its first.
             Some(r) if s.root_dive && r.status == RelaxStatus::Solved => q
-                .dive_from(&node.overrides, Some(r.clone()), "root-dive")
-                .unwrap_or(r),
+                .dive_from(&node.overrides, Some(r), "root-dive")
+                .expect("the solved root is the dive's first relaxation"),
             Some(r) => r,
             None => q.relax(&lb, &ub),
         };

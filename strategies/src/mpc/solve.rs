@@ -43,10 +43,22 @@ pub fn warm_starts(
     s: &MpcSettings,
     prev: Option<&PreviousPlan>,
 ) -> Vec<Restriction> {
+    warm_starts_seeded(mp, s, prev, &[]).0
+}
+
+/// [`warm_starts`] with gear schedules from heuristics ([`super::seeds`])
+/// after the previous plan (usually the better start) and before the constant
+/// gears; also the position of the first seed in the list.
+pub fn warm_starts_seeded(
+    mp: &MpcProblem,
+    s: &MpcSettings,
+    prev: Option<&PreviousPlan>,
+    seeds: &[Vec<usize>],
+) -> (Vec<Restriction>, usize) {
     let l = &mp.layout;
     let mut starts = vec![];
     if l.n_gears <= 1 {
-        return starts;
+        return (starts, 0);
     }
     let mut warm = false;
     if s.warm_start {
@@ -55,6 +67,8 @@ pub fn warm_starts(
             warm = true;
         }
     }
+    let first_seed = starts.len();
+    starts.extend(seeds.iter().map(|g| l.gear_restriction(g)));
     if s.fixed_gear_starts {
         // The engaged gear first: the cheapest plan often keeps it.
         let cur = mp.data.gear.min(l.n_gears - 1);
@@ -67,7 +81,7 @@ pub fn warm_starts(
             }
         }
     }
-    starts
+    (starts, first_seed)
 }
 
 pub fn solve_cycle(
