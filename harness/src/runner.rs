@@ -62,11 +62,19 @@ impl Paths {
             self.root.join("vehicles").join(format!("{name}.toml"))
         }
     }
+    /// Where every experiment's results go.
+    pub fn results_root(&self) -> PathBuf {
+        self.out.join("results")
+    }
+    /// Where every experiment's report goes.
+    pub fn reports_root(&self) -> PathBuf {
+        self.out.join("reports")
+    }
     pub fn results(&self, exp: &str) -> PathBuf {
-        self.out.join("results").join(exp)
+        self.results_root().join(exp)
     }
     pub fn reports(&self, exp: &str) -> PathBuf {
-        self.out.join("reports").join(exp)
+        self.reports_root().join(exp)
     }
     pub fn experiment(&self, name: &str) -> PathBuf {
         self.root.join("experiments").join(format!("{name}.toml"))
@@ -547,7 +555,7 @@ pub fn run_experiment(
         &dir.join("experiment.toml"),
         toml::to_string_pretty(exp)?.as_bytes(),
     )?;
-    let provenance = crate::provenance::Provenance::collect(&paths.root);
+    let provenance = crate::provenance::Provenance::collect(paths);
     if let Some(shard) = opts.shard {
         let mine = shard_of_specs(&specs, &keys, shard.count);
         let (s, k): (Vec<_>, Vec<_>) = specs
@@ -809,7 +817,7 @@ pub fn gather_experiment(
     std::fs::create_dir_all(&dir)?;
     write_json(
         &dir.join("provenance.json"),
-        &crate::provenance::Provenance::collect(&paths.root),
+        &crate::provenance::Provenance::collect(paths),
     )?;
     crate::figure_inputs::record(paths, &exp.name, &expand(exp, paths)?)?;
     gather(paths, &exp.name, &keys)?;

@@ -14,6 +14,10 @@ use plotters::prelude::*;
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// A series whose fastest cycle is above this fraction of the budget ran every
+/// cycle to its time limit.
+const AT_BUDGET: f64 = 0.95;
+
 /// Solve times [ms] per (strategy, vehicle label), from the cycles table.
 fn solve_times(data: &ReportData) -> BTreeMap<(String, String), Vec<f64>> {
     let mut out: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
@@ -76,23 +80,6 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
             .y_desc("fraction of cycles")
             .draw()
             .map_err(pe)?;
-        if let Some(b) = budget_ms {
-            c.draw_series(DashedLineSeries::new(
-                vec![(b, 0.0), (b, 1.0)],
-                6,
-                4,
-                RED.stroke_width(2),
-            ))
-            .map_err(pe)?;
-            c.draw_series(std::iter::once(Text::new(
-                format!("budget {b:.0} ms"),
-                (b * 0.86, 0.62),
-                ("sans-serif", 14)
-                    .into_font()
-                    .transform(FontTransform::Rotate270),
-            )))
-            .map_err(pe)?;
-        }
         for (v, l) in st.values().zip(&look) {
             let n = v.len() as f64;
             let pts = v
@@ -102,6 +89,17 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
                 .collect();
             line(&mut c, pts, *l)?;
         }
+        // Neutral and drawn last, thin, so it names no strategy and hides none
+        // of the time-limited ones that end on it (the caption lists those).
+        if let Some(b) = budget_ms {
+            c.draw_series(DashedLineSeries::new(
+                vec![(b, 0.0), (b, 1.0)],
+                3,
+                6,
+                BLACK.mix(0.6).stroke_width(1),
+            ))
+            .map_err(pe)?;
+        }
         legend(&side, &entries)
     })?;
     let reading = if grid {
@@ -110,7 +108,21 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
         ""
     };
     let budget = budget_ms.map_or(String::new(), |b| {
-        format!(" The red dashed line is the loop's {b:.0} ms budget.")
+        let on_budget: Vec<&str> = entries
+            .iter()
+            .zip(st.values())
+            .filter(|(_, v)| v.first().is_some_and(|&t| t >= AT_BUDGET * b))
+            .map(|((name, _), _)| name.as_str())
+            .collect();
+        let hidden = if on_budget.len() > 1 {
+            format!(
+                " Every cycle of {} ends at the budget: their lines lie on top of each other there (solve-time table).",
+                on_budget.join(", ")
+            )
+        } else {
+            String::new()
+        };
+        format!(" The thin grey dashed line is the loop's {b:.0} ms budget.{hidden}")
     });
     Ok(Some(format!(
         "{md}Cycles of the optimizing strategies only: the rule-based `follower` (microseconds) and oracle runs (`dp`, solved offline on the true lead) are left out.{reading}{budget}\n\n"

@@ -1,9 +1,12 @@
 //! The paper's state comparison: speed, spacing, gear and torque over time for
 //! an eco strategy on the multi-speed vehicle against the single-speed run.
+//! The gear panel shows the lumped ratio ω_m / v of the engaged gear, so the
+//! single-speed (whose one ratio is the three-speed's second) and the
+//! multi-speed share an axis instead of both reading "gear 1".
 
 use super::super::plot::{pe, render, BLUE, ORANGE};
 use super::super::ReportData;
-use super::select::{compared, gears, run_label};
+use super::select::{compared, gears, run_label, Series};
 use super::Figure;
 use crate::runner::Paths;
 use plotters::prelude::*;
@@ -15,7 +18,7 @@ const D_MAX_M: f64 = 40.0;
 const PANELS: [(&str, &str); 4] = [
     ("speed [m/s]", "speed_m_s"),
     ("spacing [m]", "gap_m"),
-    ("gear", "gear"),
+    ("ratio ω/v [rad/m]", "gear"),
     ("motor torque [Nm]", "motor_torque_nm"),
 ];
 
@@ -45,15 +48,20 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
             let t0 = a.t[0];
             let t1 = *a.t.last().unwrap_or(&t0);
             for (area, (ylabel, col)) in root.split_evenly((4, 1)).iter().zip(PANELS) {
-                let all = a.cols[col].iter().chain(&b.cols[col]);
+                let values = |s: &Series| {
+                    if col == "gear" {
+                        engaged_ratio(s)
+                    } else {
+                        s.cols[col].clone()
+                    }
+                };
+                let (va, vb) = (values(a), values(b));
+                let all = va.iter().chain(&vb).filter(|v| v.is_finite());
                 let (mut lo, mut hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
                     (l.min(*v), h.max(*v))
                 });
                 if col == "gap_m" {
                     (lo, hi) = (lo.min(0.0), hi.max(D_MAX_M + 5.0));
-                }
-                if col == "gear" {
-                    (lo, hi) = (-0.5, hi + 0.5);
                 }
                 let pad = (hi - lo).max(1.0) * 0.05;
                 let mut c = ChartBuilder::on(area)
@@ -65,15 +73,10 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
                 c.configure_mesh()
                     .x_desc("time [s]")
                     .y_desc(ylabel)
-                    // One tick per gear on the gear panel (the default count repeats labels).
-                    .y_labels(if col == "gear" {
-                        (hi - lo).round() as usize + 1
-                    } else {
-                        10
-                    })
+                    .y_labels(10)
                     .y_label_formatter(&|y| {
                         if col == "gear" {
-                            format!("{}", y.round() as i64 + 1)
+                            format!("{y:.1}")
                         } else {
                             format!("{y:.0}")
                         }
@@ -102,8 +105,9 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
                     c.draw_series(DashedLineSeries::new(top, 4, 4, BLACK.stroke_width(1)))
                         .map_err(pe)?;
                 }
-                for (s, colr, name) in [(a, BLUE, &na), (b, ORANGE, &nb)] {
-                    let pts = s.t.iter().zip(&s.cols[col]).map(|(t, v)| (*t, *v));
+                for (s, v, colr, name) in [(a, &va, BLUE, &na), (b, &vb, ORANGE, &nb)] {
+                    let pts = s.t.iter().zip(v).filter(|(_, v)| v.is_finite());
+                    let pts = pts.map(|(t, v)| (*t, *v));
                     c.draw_series(LineSeries::new(pts, colr.stroke_width(2)))
                         .map_err(pe)?
                         .label(name.as_str())
@@ -123,4 +127,57 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
             Ok(())
         }
     )?))
+}
+
+/// Below this speed ω_m / v says nothing about the ratio (m/s).
+const RATIO_MIN_SPEED: f64 = 1.0;
+
+/// The lumped ratio ω_m / v of each step's engaged gear: per gear, the median
+/// of ω_m / v over that gear's steps above [`RATIO_MIN_SPEED`] (a constant per
+/// gear), so steps at standstill show the ratio of the gear engaged there. NaN
+/// for a gear never driven above that speed.
+fn engaged_ratio(s: &Series) -> Vec<f64> {
+    let (gear, w, v) = (
+        &s.cols["gear"],
+        &s.cols["motor_speed_rad_s"],
+        &s.cols["speed_m_s"],
+    );
+    let mut per_gear: std::collections::BTreeMap<i64, Vec<f64>> = Default::default();
+    for ((g, w), v) in gear.iter().zip(w).zip(v) {
+        if *v > RATIO_MIN_SPEED {
+            per_gear.entry(g.round() as i64).or_default().push(w / v);
+        }
+    }
+    let ratio: std::collections::BTreeMap<i64, f64> = per_gear
+        .into_iter()
+        .map(|(g, mut r)| {
+            r.sort_by(f64::total_cmp);
+            (g, r[r.len() / 2])
+        })
+        .collect();
+    gear.iter()
+        .map(|g| ratio.get(&(g.round() as i64)).copied().unwrap_or(f64::NAN))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_engaged_ratio_is_per_gear_and_holds_at_standstill() {
+        // Gear 0 at 10 rad/m, gear 1 at 5 rad/m; a stop in gear 0; gear 2 only at rest.
+        let gear = vec![0.0, 0.0, 1.0, 1.0, 0.0, 2.0];
+        let v = vec![10.0, 12.0, 10.0, 20.0, 0.0, 0.0];
+        let w = vec![100.0, 120.0, 50.0, 100.0, 0.0, 0.0];
+        let s = Series {
+            t: (0..6).map(f64::from).collect(),
+            cols: [("gear", gear), ("speed_m_s", v), ("motor_speed_rad_s", w)]
+                .into_iter()
+                .collect(),
+        };
+        let r = engaged_ratio(&s);
+        assert_eq!(&r[..5], &[10.0, 10.0, 5.0, 5.0, 10.0]);
+        assert!(r[5].is_nan());
+    }
 }
