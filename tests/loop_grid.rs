@@ -118,7 +118,13 @@ fn strategies_default_to_the_loop_grid_and_keep_explicit_shorter_coarser_ones() 
     let t: toml::Table = "shift_s = 0.5".parse().unwrap();
     let e = miqp_settings(&t, &g).unwrap_err();
     assert!(e.contains("`loop.control_period_s` = 1"), "{e}");
-    for k in StrategyKind::ALL {
+    // `external` has no default: its settings must name a command.
+    let built_in = || {
+        StrategyKind::ALL
+            .iter()
+            .filter(|k| **k != StrategyKind::External)
+    };
+    for k in built_in() {
         k.build(&toml::Table::new(), &g)
             .unwrap_or_else(|e| panic!("{}: {e}", k.name()));
     }
@@ -128,7 +134,7 @@ fn strategies_default_to_the_loop_grid_and_keep_explicit_shorter_coarser_ones() 
         ..LoopSettings::default()
     }
     .grid();
-    for k in StrategyKind::ALL {
+    for k in built_in() {
         k.build(&toml::Table::new(), &short)
             .unwrap_or_else(|e| panic!("{} on a 1 s horizon: {e}", k.name()));
     }

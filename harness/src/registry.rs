@@ -7,12 +7,13 @@
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::prediction::Predictor;
 use ecoshift_models::scenario::Scenario;
-use ecoshift_models::strategy::{Plan, PlanInput, SolveStatus, Strategy};
+use ecoshift_models::strategy::Strategy;
 use ecoshift_models::Vehicle;
 use ecoshift_prediction::{ConstantAcceleration, ConstantSpeed, Oracle, PwConfig, UkfPw};
 use ecoshift_strategies::dp::{Dp, DpSettings};
 use ecoshift_strategies::dp_mpc::{DpMpc, DpMpcSettings};
 use ecoshift_strategies::enumerate::{Enum, EnumSettings};
+use ecoshift_strategies::external::{External, ExternalSettings};
 use ecoshift_strategies::follower::{scheduled_gear, Follower, FollowerSettings};
 use ecoshift_strategies::loop_grid::OnLoopGrid;
 use ecoshift_strategies::miqp::Miqp;
@@ -50,6 +51,8 @@ pub enum StrategyKind {
     Dp,
     /// Receding-horizon DP on the predicted lead (plant models, a gear per stage).
     DpMpc,
+    /// Any program as a controller, over the protocol of docs/protocol.md.
+    External,
 }
 
 impl StrategyKind {
@@ -61,6 +64,7 @@ impl StrategyKind {
         StrategyKind::RelaxedNmpc,
         StrategyKind::Dp,
         StrategyKind::DpMpc,
+        StrategyKind::External,
     ];
 
     pub fn name(self) -> &'static str {
@@ -72,6 +76,7 @@ impl StrategyKind {
             StrategyKind::RelaxedNmpc => "relaxed-nmpc",
             StrategyKind::Dp => "dp",
             StrategyKind::DpMpc => "dp-mpc",
+            StrategyKind::External => "external",
         }
     }
 
@@ -136,6 +141,11 @@ impl StrategyKind {
             StrategyKind::DpMpc => Box::new(
                 DpMpc::new(dp_mpc_settings(settings, grid)?).map_err(|e| err(e.to_string()))?,
             ),
+            StrategyKind::External => {
+                let s: ExternalSettings = merged(ExternalSettings::default(), settings, name)?;
+                s.validate().map_err(err)?;
+                Box::new(External::new(s, *grid))
+            }
         })
     }
 }
@@ -290,13 +300,7 @@ impl PredictorKind {
     }
 }
 
-/// The harness's safe plan when a strategy returns something unusable: IDM car
-/// following (the `follower`), marked as a fallback.
-pub fn fallback_plan(input: &PlanInput<'_>) -> Plan {
-    let mut plan = Follower::new(FollowerSettings::default()).plan(input);
-    plan.status = SolveStatus::Fallback;
-    plan
-}
+pub use ecoshift_strategies::follower::harness_fallback as fallback_plan;
 
 /// Gear at the start of a run: the shift schedule's choice for the start speed.
 pub fn initial_gear(v: &Vehicle, speed: f64) -> usize {

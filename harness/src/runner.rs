@@ -24,8 +24,9 @@ use crate::registry::PredictorKind;
 use crate::sim::{run_closed_loop, CycleRecord, LoopSettings};
 use crate::sweep::{variants, VehicleVariant};
 use crate::table::{rows_to_df, write_csv, write_json};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use ecoshift_models::scenario::{manifest, Scenario};
+use ecoshift_models::strategy::Artifact;
 use ecoshift_models::vehicle_override::{load_with_overrides, FieldOverride};
 use ecoshift_models::Vehicle;
 use rayon::prelude::*;
@@ -256,6 +257,8 @@ pub struct RunOutput {
     pub row: RunRow,
     pub steps: Vec<crate::sim::StepRow>,
     pub cycles: Vec<CycleRecord>,
+    /// The strategy's files for the run folder (an external controller's stderr).
+    pub artifacts: Vec<Artifact>,
 }
 
 pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> RunOutput {
@@ -308,6 +311,15 @@ pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> 
     }));
     row.wall_s = t0.elapsed().as_secs_f64();
     match result {
+        Ok(Ok((mut trace, _, _))) if trace.fault.is_some() => {
+            let mut out = failed(
+                row,
+                trace.fault.take().unwrap_or_default(),
+                &spec.loop_settings,
+            );
+            out.artifacts = trace.artifacts;
+            out
+        }
         Ok(Ok((trace, m, oracle))) => {
             row.ok = true;
             row.oracle = oracle;
@@ -316,6 +328,7 @@ pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> 
                 row,
                 steps: trace.steps,
                 cycles: trace.cycles,
+                artifacts: trace.artifacts,
             }
         }
         Ok(Err(e)) => failed(row, format!("{e:#}"), &spec.loop_settings),
@@ -361,6 +374,7 @@ fn failed(mut row: RunRow, error: String, ls: &LoopSettings) -> RunOutput {
         row,
         steps: vec![],
         cycles: vec![],
+        artifacts: vec![],
     }
 }
 
@@ -407,6 +421,18 @@ pub fn write_run(dir: &Path, out: &RunOutput) -> Result<()> {
         let bytes = crate::table::encode_parquet(&cycles, &mut rows_to_df(&rows)?)?;
         crate::table::write_atomic(&cycles, &bytes)?;
         files.insert("cycles.parquet".into(), crate::resume::digest(&bytes));
+    }
+    for a in &out.artifacts {
+        // Plain names only: a strategy never writes outside its run's folder.
+        if a.name.is_empty() || a.name.contains(['/', '\\']) || a.name.starts_with('.') {
+            bail!(
+                "run {}: artifact name `{}` is not a plain file name",
+                out.row.key,
+                a.name
+            );
+        }
+        crate::table::write_atomic(&dir.join(&a.name), &a.bytes)?;
+        files.insert(a.name.clone(), crate::resume::digest(&a.bytes));
     }
     write_json(
         &summary,

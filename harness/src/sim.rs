@@ -15,7 +15,7 @@ use ecoshift_models::plant::{Command, EgoState, StepRecord};
 use ecoshift_models::prediction::Predictor;
 use ecoshift_models::scenario::observe::observe;
 use ecoshift_models::scenario::{Phase, Scenario};
-use ecoshift_models::strategy::{Plan, PlanInput, SolveStatus, Strategy};
+use ecoshift_models::strategy::{Artifact, Plan, PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use serde::{Deserialize, Serialize};
 
@@ -143,6 +143,10 @@ pub struct RunTrace {
     pub start: EgoState,
     pub steps: Vec<StepRow>,
     pub cycles: Vec<CycleRecord>,
+    /// The strategy's [`Strategy::fault`], which ended the run early.
+    pub fault: Option<String>,
+    /// Files the strategy asked to keep in the run's folder ([`Strategy::finish`]).
+    pub artifacts: Vec<Artifact>,
 }
 
 /// Run `strategy` on `sc` through the one closed loop
@@ -183,6 +187,8 @@ pub fn run_closed_loop(
         start: spec.start,
         steps: recorder.steps,
         cycles: recorder.cycles,
+        fault: strategy.fault(),
+        artifacts: strategy.finish(),
     }
 }
 

@@ -8,7 +8,7 @@
 use crate::table::Table1;
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct Battery {
     pub cells_series: f64,
     pub cells_parallel: f64,

@@ -76,6 +76,8 @@ pub trait LoopObserver {
 /// Run `strategy` on `sc` with `vehicle` as the plant; `predict` turns each
 /// observation into the lead over the prediction grid. Returns the plant's
 /// final state. A strategy that declares `needs_oracle` is given the scenario.
+/// The loop stops early when the strategy reports a [`Strategy::fault`]; the
+/// caller reads it, and calls [`Strategy::finish`].
 pub fn run(
     sc: &Scenario,
     vehicle: &Vehicle,
@@ -89,8 +91,12 @@ pub fn run(
     let end = spec.end_time_s - 1e-9;
     let oracle = strategy.needs_oracle().then_some(sc);
     let mut plant = Plant::new(vehicle, spec.start);
+    strategy.begin(vehicle);
     let mut cycle = 0;
-    while plant.state().time_s < end && spec.max_cycles.is_none_or(|m| cycle < m) {
+    while strategy.fault().is_none()
+        && plant.state().time_s < end
+        && spec.max_cycles.is_none_or(|m| cycle < m)
+    {
         let ego = plant.state();
         let obs = observe(sc, ego.time_s, ego.pos_m, ego.speed_m_s);
         let lead = predict(&obs, g.prediction);
@@ -108,6 +114,9 @@ pub fn run(
         let t1 = Instant::now();
         let mut plan = strategy.plan(&input);
         let solve_s = t1.elapsed().as_secs_f64();
+        if strategy.fault().is_some() {
+            break;
+        }
         observer.on_plan(cycle, &input, &mut plan, PlanTiming { build_s, solve_s });
         for k in 0..steps_per_cycle {
             if plant.state().time_s >= end {

@@ -53,7 +53,7 @@ impl Default for SpacingLimits {
 }
 
 /// Everything about time and spacing the closed loop fixes for all strategies.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LoopGrid {
     /// Re-plan period: how much of each plan the plant runs [s].
     pub control_period_s: f64,

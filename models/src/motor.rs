@@ -283,7 +283,7 @@ fn read_anchor_lines(path: &Path) -> Result<(Table1, Table1)> {
 
 /// Torque envelope T_max(w) from a table; T_min(w) = -T_max(w) unless a separate
 /// minimum column is given (the ID.3 minimum is mirrored, not measured).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct TorqueEnvelope {
     pub(crate) max: Table1,
     pub(crate) min: Table1,

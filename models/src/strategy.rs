@@ -126,4 +126,31 @@ pub trait Strategy: Send {
     fn needs_oracle(&self) -> bool {
         false
     }
+
+    /// Called once before the first cycle, untimed: what a built-in strategy does
+    /// in its constructor but needs the vehicle for (an external controller
+    /// starts its process and shakes hands here).
+    fn begin(&mut self, _vehicle: &Vehicle) {}
+
+    /// A fault that ends the run (an external controller that crashed, hung or
+    /// broke the protocol): the loop stops at once and the harness records the
+    /// run as failed with this reason. Built-in strategies never fault: a solve
+    /// that fails is a status inside the plan.
+    fn fault(&self) -> Option<String> {
+        None
+    }
+
+    /// The run is over: release what the strategy holds and hand over files to
+    /// keep in the run's folder (an external controller's stderr).
+    fn finish(&mut self) -> Vec<Artifact> {
+        Vec::new()
+    }
+}
+
+/// A file a strategy asks the harness to keep in the run's folder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Artifact {
+    /// A plain file name (no directory part), e.g. `controller.stderr`.
+    pub name: String,
+    pub bytes: Vec<u8>,
 }

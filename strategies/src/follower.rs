@@ -109,6 +109,14 @@ pub fn scheduled_gear(current: usize, v: f64, up: &[f64], down: &[f64]) -> usize
     g
 }
 
+/// The harness's safe plan when a strategy's plan is unusable or too late: IDM
+/// car following with the default settings, marked as a fallback.
+pub fn harness_fallback(input: &PlanInput<'_>) -> Plan {
+    let mut plan = Follower::new(FollowerSettings::default()).plan(input);
+    plan.status = SolveStatus::Fallback;
+    plan
+}
+
 impl Strategy for Follower {
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         let s = self.settings.clone();

@@ -14,6 +14,8 @@
 //!   stage costs and policy).
 //! * [`nmpc`]: `nmpc` (fixed-ratio NLP by SQP over warm-started active-set QPs) and `relaxed-nmpc`.
 //! * [`enumerate`]: `enum`, gear-schedule enumeration with exact fixed-gear subproblems.
+//! * [`external`]: `external`, any program as a controller over the JSON-lines
+//!   protocol of `docs/protocol.md`.
 //! * [`export`]: instance export (free MPS with SOS/QUADOBJ, CPLEX LP, JSON).
 //! * `highs_oa` (feature `highs`): HiGHS as an independent MILP comparator
 //!   (outer-approximated objective, SOS sets with binaries; `milp::outer`).
@@ -23,6 +25,7 @@ pub mod dp;
 pub mod dp_mpc;
 pub mod enumerate;
 pub mod export;
+pub mod external;
 pub mod follower;
 #[cfg(feature = "highs")]
 pub mod highs_oa;
