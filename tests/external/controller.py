@@ -1,7 +1,9 @@
 """A stdlib-only controller for the harness's protocol tests: `python3 controller.py MODE`.
 
-MODE `gap` is a well-behaved constant-time-gap controller (also the echo of the
-overhead benchmark); every other mode misbehaves in one way, at cycle AT (default 3):
+MODE `gap` is a well-behaved constant-time-gap controller; `echo` parses each
+cycle and replies a fixed one-step plan at once (the protocol-overhead benchmark,
+`strategies/benches/external.rs`); every other mode misbehaves in one way, at
+cycle AT (default 3):
 
   crash        exits with status 3 without replying
   hang         stops replying (sleeps forever)
@@ -55,6 +57,9 @@ for line in sys.stdin:
         print("end received", file=sys.stderr, flush=True)
         sys.exit(0)
     c = msg["cycle"]
+    if MODE == "echo":
+        send({"type": "plan", "cycle": c, "dt_s": 1.0, "accel_m_s2": [0.0], "status": "rule"})
+        continue
     if MODE == "chatty":
         sys.stderr.write("x" * (1 << 20) + "\n")
         sys.stderr.flush()
