@@ -29,7 +29,7 @@ fn run_for(
             vehicles: None,
             suites: None,
             predictor: None,
-            settings: toml::Table::new(),
+            settings: ecoshift_tests::test_settings(kind),
         },
         predictor: PredictorKind::ConstantSpeed,
         seed: 0,

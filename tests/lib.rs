@@ -12,6 +12,23 @@ pub fn scratch(name: &str) -> PathBuf {
     d
 }
 
+/// The settings a test runs `kind` with: the defaults, except for `external`,
+/// which has none and runs the stdlib-only test controller
+/// (`tests/external/controller.py gap`, a constant-time-gap follower).
+pub fn test_settings(kind: ecoshift::registry::StrategyKind) -> toml::Table {
+    let mut t = toml::Table::new();
+    if kind == ecoshift::registry::StrategyKind::External {
+        let script = repo().join("tests/external/controller.py");
+        let argv = vec![
+            "python3".into(),
+            script.display().to_string().into(),
+            "gap".into(),
+        ];
+        t.insert("command".into(), toml::Value::Array(argv));
+    }
+    t
+}
+
 /// One `#[test]` per registered strategy (ripgrep's `rgtest!` pattern):
 /// `every_strategy!(module_name, |kind: StrategyKind| { ... });` expands to a
 /// module with a test named after each strategy, so each runs, passes or fails
@@ -27,7 +44,7 @@ macro_rules! every_strategy {
             fn registered(kind: ::ecoshift::registry::StrategyKind) {
                 use ::ecoshift::registry::StrategyKind::*;
                 match kind {
-                    Follower | Miqp | Enum | Nmpc | RelaxedNmpc | Dp | DpMpc => {}
+                    Follower | Miqp | Enum | Nmpc | RelaxedNmpc | Dp | DpMpc | External => {}
                 }
             }
             $crate::every_strategy!(@one $body, follower, Follower);
@@ -37,6 +54,7 @@ macro_rules! every_strategy {
             $crate::every_strategy!(@one $body, relaxed_nmpc, RelaxedNmpc);
             $crate::every_strategy!(@one $body, dp, Dp);
             $crate::every_strategy!(@one $body, dp_mpc, DpMpc);
+            $crate::every_strategy!(@one $body, external, External);
         }
     };
     (@one $body:expr, $test:ident, $kind:ident) => {

@@ -120,7 +120,7 @@ fn strategies_default_to_the_loop_grid_and_keep_explicit_shorter_coarser_ones() 
     assert!(e.contains("`loop.control_period_s` = 1"), "{e}");
     // `external` has no default: its settings must name a command.
     let built_in = || {
-        StrategyKind::ALL
+        StrategyKind::all()
             .iter()
             .filter(|k| **k != StrategyKind::External)
     };
@@ -134,8 +134,8 @@ fn strategies_default_to_the_loop_grid_and_keep_explicit_shorter_coarser_ones() 
         ..LoopSettings::default()
     }
     .grid();
-    for k in built_in() {
-        k.build(&toml::Table::new(), &short)
+    for k in StrategyKind::all() {
+        k.build(&ecoshift_tests::test_settings(*k), &short)
             .unwrap_or_else(|e| panic!("{} on a 1 s horizon: {e}", k.name()));
     }
 }

@@ -2,7 +2,11 @@
 //!
 //! Strategies and predictors are chosen through these enums (by their kebab-case
 //! names in experiment files and on the command line); every test that should hold
-//! for all strategies iterates over [`StrategyKind::ALL`].
+//! for all strategies iterates over [`StrategyKind::all`] (or, for one test per
+//! strategy, uses `every_strategy!` in `tests/lib.rs`, which the compiler checks
+//! against this enum). What the harness needs to know of a strategy (its name,
+//! whether it optimizes, its cost for shard planning, how to build it) is one
+//! exhaustive `match` here per property.
 
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::prediction::Predictor;
@@ -56,16 +60,11 @@ pub enum StrategyKind {
 }
 
 impl StrategyKind {
-    pub const ALL: &'static [StrategyKind] = &[
-        StrategyKind::Follower,
-        StrategyKind::Miqp,
-        StrategyKind::Enum,
-        StrategyKind::Nmpc,
-        StrategyKind::RelaxedNmpc,
-        StrategyKind::Dp,
-        StrategyKind::DpMpc,
-        StrategyKind::External,
-    ];
+    /// Every registered strategy, in declaration order: derived from the enum
+    /// (clap's `ValueEnum`), so there is no hand-kept list to forget.
+    pub fn all() -> &'static [StrategyKind] {
+        <StrategyKind as clap::ValueEnum>::value_variants()
+    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -82,7 +81,7 @@ impl StrategyKind {
 
     /// The kind a results row names (its `strategy` column).
     pub fn from_name(name: &str) -> Option<StrategyKind> {
-        Self::ALL.iter().copied().find(|k| k.name() == name)
+        Self::all().iter().copied().find(|k| k.name() == name)
     }
 
     /// Whether the strategy solves an optimization problem each cycle: the
@@ -90,6 +89,23 @@ impl StrategyKind {
     /// (profiles, CDFs) leave it out.
     pub fn optimizes(self) -> bool {
         self != StrategyKind::Follower
+    }
+
+    /// Estimated CPU seconds per simulated second (1 s control period), for
+    /// shard and Slurm planning: a run's wall time over its simulated time in
+    /// `bench all` (`results/paper/runs.csv`, 2-core Xeon), loop overhead
+    /// (predictor, plant) included. Time-limited strategies are charged their
+    /// 1 s budget, and so is `external`, whose cost is the user's (a safe
+    /// overestimate).
+    pub fn cost_per_simulated_s(self) -> f64 {
+        match self {
+            StrategyKind::Follower => 0.0014,
+            StrategyKind::DpMpc => 0.004,
+            StrategyKind::Dp => 0.0045,
+            StrategyKind::Nmpc => 0.008,
+            StrategyKind::RelaxedNmpc => 0.013,
+            StrategyKind::Miqp | StrategyKind::Enum | StrategyKind::External => 1.0,
+        }
     }
 
     /// Builds the strategy on the loop's grid: `settings` is the experiment's TOML

@@ -12,6 +12,7 @@
 //! Greedy LPT guarantees max shard load <= mean load + the largest single run
 //! (and <= 4/3 of the optimum); the tests check that bound.
 
+use crate::registry::StrategyKind;
 use anyhow::{bail, Result};
 use sha2::{Digest, Sha256};
 use std::fmt;
@@ -59,22 +60,11 @@ pub fn parse_shard(s: &str) -> std::result::Result<Shard, String> {
     s.parse().map_err(|e: anyhow::Error| e.to_string())
 }
 
-/// Estimated CPU seconds per simulated second for a strategy (1 s control
-/// period): a run's wall time over its simulated time in `bench all`
-/// (`results/paper/runs.csv` behind `reports/paper/report.md`, 2-core Xeon),
-/// loop overhead (predictor, plant) included. Time-limited strategies (`miqp`,
-/// `enum`) are charged their 1 s budget. Unknown strategies are charged the
-/// budget too (a safe overestimate).
+/// Estimated CPU seconds per simulated second for a strategy named `kind`
+/// ([`StrategyKind::cost_per_simulated_s`]); an unknown name is charged the 1 s
+/// budget (a safe overestimate).
 pub fn strategy_weight(kind: &str) -> f64 {
-    match kind {
-        "follower" => 0.0014,
-        "dp-mpc" => 0.004,
-        "dp" => 0.0045,
-        "nmpc" => 0.008,
-        "relaxed-nmpc" => 0.013,
-        "miqp" | "enum" => 1.0,
-        _ => 1.0,
-    }
+    StrategyKind::from_name(kind).map_or(1.0, StrategyKind::cost_per_simulated_s)
 }
 
 /// A run's estimated cost [s]: scenario duration x strategy weight.

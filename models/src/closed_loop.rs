@@ -91,7 +91,7 @@ pub fn run(
     let end = spec.end_time_s - 1e-9;
     let oracle = strategy.needs_oracle().then_some(sc);
     let mut plant = Plant::new(vehicle, spec.start);
-    strategy.begin(vehicle);
+    strategy.begin(vehicle, spec.time_limit_s);
     let mut cycle = 0;
     while strategy.fault().is_none()
         && plant.state().time_s < end

@@ -127,10 +127,11 @@ pub trait Strategy: Send {
         false
     }
 
-    /// Called once before the first cycle, untimed: what a built-in strategy does
-    /// in its constructor but needs the vehicle for (an external controller
-    /// starts its process and shakes hands here).
-    fn begin(&mut self, _vehicle: &Vehicle) {}
+    /// Called once before the first cycle, untimed, with the vehicle and the
+    /// loop's per-cycle budget [s]: what a built-in strategy does in its
+    /// constructor but needs these for (an external controller starts its
+    /// process and shakes hands here).
+    fn begin(&mut self, _vehicle: &Vehicle, _time_limit_s: f64) {}
 
     /// A fault that ends the run (an external controller that crashed, hung or
     /// broke the protocol): the loop stops at once and the harness records the

@@ -19,7 +19,11 @@ fn bench(c: &mut Criterion) {
     let veh = Vehicle::load(&root.join("vehicles/single-speed.toml")).expect("vehicle loads");
     let script = root.join("tests/external/controller.py");
     let settings = ExternalSettings {
-        command: vec!["python3".into(), script.display().to_string(), "echo".into()],
+        command: vec![
+            "python3".into(),
+            script.display().to_string(),
+            "echo".into(),
+        ],
         ..ExternalSettings::default()
     };
     settings.validate().expect("settings");
@@ -32,7 +36,7 @@ fn bench(c: &mut Criterion) {
         let cycle = recorded::read(&root.join(format!("benches/instances/{id}.json")))
             .expect("recorded cycle");
         let mut ext = External::new(settings.clone(), LoopGrid::PAPER);
-        ext.begin(&veh);
+        ext.begin(&veh, 1.0);
         assert!(ext.fault().is_none(), "{:?}", ext.fault());
         let input = cycle.plan_input(&veh);
         group.bench_function(id, |b| b.iter(|| ext.plan(&input)));

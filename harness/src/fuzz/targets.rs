@@ -70,7 +70,7 @@ fn experiment(_work: &Path, damaged: &Path) -> Outcome {
 fn settings(_work: &Path, damaged: &Path) -> Outcome {
     let stem = damaged.file_stem().and_then(|s| s.to_str()).unwrap_or("");
     let kind = stem.rsplit_once('-').map_or(stem, |(k, _)| k);
-    let Some(kind) = crate::registry::StrategyKind::ALL
+    let Some(kind) = crate::registry::StrategyKind::all()
         .iter()
         .find(|k| k.name() == kind)
     else {

@@ -176,7 +176,7 @@ impl External {
         Ok(parsed)
     }
 
-    fn start(&mut self, vehicle: &Vehicle) -> Result<(), String> {
+    fn start(&mut self, vehicle: &Vehicle, budget_s: f64) -> Result<(), String> {
         let s = &self.settings;
         self.process = Some(ControllerProcess::spawn(
             &s.command,
@@ -189,6 +189,7 @@ impl External {
             protocol: PROTOCOL_VERSION,
             vehicle: VehicleInfo::of(vehicle),
             grid: &grid,
+            budget_s,
             settings: &settings,
         };
         let timeout = self.settings.start_timeout_s;
@@ -213,8 +214,8 @@ impl External {
 }
 
 impl Strategy for External {
-    fn begin(&mut self, vehicle: &Vehicle) {
-        if let Err(e) = self.start(vehicle) {
+    fn begin(&mut self, vehicle: &Vehicle, time_limit_s: f64) {
+        if let Err(e) = self.start(vehicle, time_limit_s) {
             self.set_fault(e);
         }
     }

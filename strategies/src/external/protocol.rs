@@ -29,6 +29,7 @@ pub enum ToController<'a> {
         protocol: u32,
         vehicle: VehicleInfo<'a>,
         grid: &'a LoopGrid,
+        budget_s: f64,
         settings: &'a serde_json::Value,
     },
     Cycle {

@@ -1,0 +1,69 @@
+//! The paper's single-speed NMPC written in Python (CasADi + IPOPT,
+//! `python/examples/casadi_nmpc.py`) through strategy `external`, against the
+//! in-process `nmpc` on the same model and cost: paper-sumo/run-01, single-speed,
+//! the paper's predictor. Needs casadi and numpy, so it is `#[ignore]`d in the
+//! README's `cargo test`; `.ci/checks/python.sh` installs them and runs it with
+//! `--ignored`. Its transcript is validated against `docs/protocol.schema.json`
+//! by `python/tools/validate_transcript.py` (needs jsonschema).
+
+use ecoshift::experiment::StrategySpec;
+use ecoshift::registry::{PredictorKind, StrategyKind};
+use ecoshift::runner::{execute, run_dir, write_run, Cache, Paths, RunOutput, RunSpec};
+use ecoshift::sim::LoopSettings;
+use ecoshift_models::scenario::manifest;
+use ecoshift_tests::repo;
+
+fn run(kind: StrategyKind, settings: toml::Table) -> RunOutput {
+    let paths = Paths::new(repo());
+    let found = manifest::resolve(&paths.scenarios(), "paper-sumo/run-01").unwrap();
+    let spec = RunSpec {
+        scenario: found[0].0.clone(),
+        scenario_path: found[0].1.clone(),
+        vehicle: "single-speed".into(),
+        strategy: StrategySpec {
+            kind,
+            preset: "test".into(),
+            vehicles: None,
+            suites: None,
+            predictor: None,
+            settings,
+        },
+        predictor: PredictorKind::UkfPw,
+        seed: 0,
+        loop_settings: LoopSettings::default(),
+        variant: None,
+    };
+    execute(&spec, "test", &paths, &Cache::default())
+}
+
+#[test]
+#[ignore = "needs casadi and numpy (pip install './python[examples]'); run by .ci/checks/python.sh"]
+fn the_python_casadi_nmpc_matches_the_in_process_nmpc_within_half_a_percent() {
+    let text = std::fs::read_to_string(repo().join("python/examples/casadi_nmpc.toml")).unwrap();
+    let mut settings: toml::Table = text.parse().unwrap();
+    // Paths in the example are from the repository root; the test runs in tests/.
+    settings.insert("cwd".into(), repo().display().to_string().into());
+    settings.insert("transcript".into(), true.into());
+    let python = run(StrategyKind::External, settings);
+    assert!(python.row.ok, "{}", python.row.error);
+    let rust = run(StrategyKind::Nmpc, toml::Table::new());
+    assert!(rust.row.ok, "{}", rust.row.error);
+    let (p, r) = (python.row.metrics.wh_per_km, rust.row.metrics.wh_per_km);
+    let rel = (p - r) / r;
+    eprintln!("casadi-nmpc {p:.3} Wh/km, nmpc {r:.3} Wh/km: {:+.3} %", 100.0 * rel);
+    assert!(rel.abs() <= 0.005, "casadi-nmpc {p} vs nmpc {r} Wh/km");
+    assert_eq!(python.row.metrics.collisions, 0);
+    assert!(python.cycles.iter().all(|c| !c.harness_fallback));
+
+    // Every message of the real run against the schema.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run_dir(&Paths::new(tmp.path().to_owned()), "test", &python.row.key);
+    std::fs::create_dir_all(&dir).unwrap();
+    write_run(&dir, &python).unwrap();
+    let status = std::process::Command::new("python3")
+        .arg(repo().join("python/tools/validate_transcript.py"))
+        .arg(dir.join("protocol.jsonl"))
+        .status()
+        .unwrap();
+    assert!(status.success(), "the transcript does not match docs/protocol.schema.json");
+}
