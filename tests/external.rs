@@ -270,3 +270,49 @@ fn settings_are_checked_when_the_experiment_loads() {
         .build(&controller("crash"), &g)
         .unwrap();
 }
+
+#[test]
+fn in_a_bench_a_crashing_controller_is_a_failed_row_and_the_other_runs_go_on() {
+    use ecoshift::experiment::Experiment;
+    use ecoshift::runner::{read_summaries, run_experiment, BenchOptions};
+    let tmp = tempfile::tempdir().unwrap();
+    let paths = Paths {
+        root: repo(),
+        out: tmp.path().to_owned(),
+    };
+    let mut exp = Experiment::load(&repo().join("experiments/quick.toml")).unwrap();
+    exp.suites = vec!["paper-sumo/run-01".into()];
+    exp.vehicles = vec!["single-speed".into()];
+    exp.loop_settings.max_cycles = Some(CYCLES);
+    let spec = |preset: &str, settings: toml::Table| StrategySpec {
+        kind: StrategyKind::External,
+        preset: preset.into(),
+        vehicles: None,
+        suites: None,
+        predictor: None,
+        settings,
+    };
+    exp.strategies.retain(|s| s.kind == StrategyKind::Follower);
+    exp.strategies.push(spec("gap", controller("gap")));
+    exp.strategies.push(spec("crash", controller("crash")));
+    let opts = BenchOptions {
+        rerun: false,
+        jobs: 2,
+        progress: false,
+        shard: None,
+    };
+    let summary = run_experiment(&exp, &paths, &opts).unwrap();
+    assert_eq!((summary.total, summary.failed), (3, 1));
+    let rows = read_summaries(&paths, "quick").unwrap();
+    let crash = rows.iter().find(|r| r.preset == "crash").unwrap();
+    assert!(
+        !crash.ok && crash.error.contains("cycle 3"),
+        "{}",
+        crash.error
+    );
+    assert!(rows.iter().filter(|r| r.preset != "crash").all(|r| r.ok));
+    // The failed run's folder keeps the controller's stderr.
+    let stderr = run_dir(&paths, "quick", &crash.key).join("controller.stderr");
+    let text = std::fs::read_to_string(stderr).unwrap();
+    assert!(text.contains("crashing at cycle 3"), "{text}");
+}
