@@ -50,7 +50,10 @@ fn the_python_casadi_nmpc_matches_the_in_process_nmpc_within_half_a_percent() {
     assert!(rust.row.ok, "{}", rust.row.error);
     let (p, r) = (python.row.metrics.wh_per_km, rust.row.metrics.wh_per_km);
     let rel = (p - r) / r;
-    eprintln!("casadi-nmpc {p:.3} Wh/km, nmpc {r:.3} Wh/km: {:+.3} %", 100.0 * rel);
+    eprintln!(
+        "casadi-nmpc {p:.3} Wh/km, nmpc {r:.3} Wh/km: {:+.3} %",
+        100.0 * rel
+    );
     assert!(rel.abs() <= 0.005, "casadi-nmpc {p} vs nmpc {r} Wh/km");
     assert_eq!(python.row.metrics.collisions, 0);
     assert!(python.cycles.iter().all(|c| !c.harness_fallback));
@@ -65,5 +68,8 @@ fn the_python_casadi_nmpc_matches_the_in_process_nmpc_within_half_a_percent() {
         .arg(dir.join("protocol.jsonl"))
         .status()
         .unwrap();
-    assert!(status.success(), "the transcript does not match docs/protocol.schema.json");
+    assert!(
+        status.success(),
+        "the transcript does not match docs/protocol.schema.json"
+    );
 }
