@@ -40,6 +40,7 @@ pub trait EvalPredictor: Predictor {
 impl EvalPredictor for ConstantSpeed {}
 impl EvalPredictor for ConstantAcceleration {}
 impl EvalPredictor for Oracle {}
+impl EvalPredictor for crate::CfRollout {}
 impl EvalPredictor for UkfPw {
     fn counters(&self) -> Vec<(&'static str, u64)> {
         UkfPw::counters(self).pairs()
@@ -52,7 +53,7 @@ pub struct PredictorSpec {
     pub make: Box<dyn Fn() -> Box<dyn EvalPredictor> + Send + Sync>,
 }
 
-/// `ukf-pw` with `cfg`, `constant-speed` and `constant-acceleration`.
+/// `ukf-pw` with `cfg`, `constant-speed`, `constant-acceleration` and `cf-rollout`.
 pub fn default_predictors(cfg: &PwConfig) -> Vec<PredictorSpec> {
     let c = cfg.clone();
     vec![
@@ -67,6 +68,10 @@ pub fn default_predictors(cfg: &PwConfig) -> Vec<PredictorSpec> {
         PredictorSpec {
             name: "constant-acceleration".into(),
             make: Box::new(|| Box::new(ConstantAcceleration::default())),
+        },
+        PredictorSpec {
+            name: "cf-rollout".into(),
+            make: Box::new(|| Box::new(crate::CfRollout::default())),
         },
     ]
 }

@@ -4,11 +4,15 @@
 //!   an unscented Kalman filter ([`ukf`]) fed by connected vehicles, the
 //!   preceding vehicle, the ego's GPS and SPaT ([`spat`]); bad measurements are
 //!   screened and counted ([`measure`]); parameters in [`config`].
+//! * [`cf_rollout`]: `cf-rollout`, the observed vehicles ahead rolled forward by
+//!   the intelligent driver model with parameters estimated online, stopping at
+//!   closed stop lines; σ from a fixed parameter ensemble.
 //! * [`baseline`]: `constant-speed`, `constant-acceleration` and the labelled
 //!   `oracle` (true future, for ablations only).
 //! * [`eval`]: RMSE and sigma coverage of the predictors over scenario suites.
 
 pub mod baseline;
+pub mod cf_rollout;
 pub mod config;
 pub mod eval;
 pub mod measure;
@@ -18,5 +22,6 @@ pub mod ukf;
 pub mod ukf_pw;
 
 pub use baseline::{ConstantAcceleration, ConstantSpeed, Oracle};
+pub use cf_rollout::CfRollout;
 pub use config::PwConfig;
 pub use ukf_pw::UkfPw;

@@ -20,7 +20,10 @@ fn cycles_evaluate_finite_and_clean() {
         .collect();
     let table = evaluate(&scs, &default_predictors(&PwConfig::default()), &[0.0], 7);
     println!("{}", table.to_markdown());
-    assert_eq!(table.rows.len(), 3 * 10);
+    assert_eq!(
+        table.rows.len(),
+        default_predictors(&PwConfig::default()).len() * 10
+    );
     for r in &table.rows {
         assert_eq!(r.n, 2 * 191, "{r:?}");
         assert!(

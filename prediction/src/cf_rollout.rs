@@ -1,0 +1,464 @@
+//! `cf-rollout`: a microscopic lead predictor. The vehicles the ego can observe
+//! ahead of it (the lead by its sensors, connected vehicles in V2X range) are
+//! rolled forward over the horizon with the intelligent driver model, front to
+//! back, stopping at the stop lines SPaT says are closed (so queues form at a red).
+//!
+//! The IDM parameters are the *drivers'*, which no car is told: they are estimated
+//! online from what has been observed so far (desired speed from the fastest
+//! speeds seen, acceleration and braking from the lead's observed speed changes,
+//! time headway from observed pairs of connected vehicles following each other),
+//! starting from stated urban priors. Uncertainty comes from a fixed ensemble of
+//! parameter perturbations around the estimate: σ at each step is the spread of
+//! the members' lead positions plus a floor for the sensor error, so the MPCs'
+//! β·σ band keeps a σ. Everything is deterministic (no random draws).
+//!
+//! Positions: the lead is observed at its rear bumper; connected vehicles (as
+//! broadcast) at their front, with an assumed length [`CfRolloutConfig::length_m`].
+
+use crate::config::PwConfig;
+use crate::spat::SignalPlan;
+use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor};
+
+/// Intelligent-driver-model parameters of one driver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Idm {
+    pub desired_speed_m_s: f64,
+    pub headway_s: f64,
+    pub accel_m_s2: f64,
+    pub decel_m_s2: f64,
+    pub standstill_gap_m: f64,
+}
+
+impl Idm {
+    /// Acceleration at speed `v` behind an obstacle `gap` ahead moving at `v_ahead`
+    /// (`None`: free road).
+    fn accel(&self, v: f64, ahead: Option<(f64, f64)>) -> f64 {
+        let free = 1.0 - (v / self.desired_speed_m_s.max(0.1)).powi(4);
+        let interaction = ahead.map_or(0.0, |(gap, v_ahead)| {
+            let dv = v - v_ahead;
+            let s_star = self.standstill_gap_m
+                + (v * self.headway_s
+                    + v * dv / (2.0 * (self.accel_m_s2 * self.decel_m_s2).sqrt()))
+                .max(0.0);
+            (s_star / gap.max(0.1)).powi(2)
+        });
+        (self.accel_m_s2 * (free - interaction)).max(-9.0)
+    }
+}
+
+/// Settings of `cf-rollout`; the priors are what a new car would assume of
+/// urban traffic before it has seen any.
+#[derive(Debug, Clone)]
+pub struct CfRolloutConfig {
+    pub prior: Idm,
+    /// Assumed length of every other vehicle [m] (SUMO's default passenger car).
+    pub length_m: f64,
+    /// A stop line is obeyed by a vehicle that can stop before it at this
+    /// deceleration [m/s²]; a faster one runs the yellow.
+    pub stop_decel_m_s2: f64,
+    /// At most this many observed vehicles ahead of the lead are rolled out.
+    pub max_ahead: usize,
+    /// σ floor: sensor error at t = 0 [m] and its growth [m/s].
+    pub sigma_floor_m: f64,
+    pub sigma_rate_m_s: f64,
+    /// Observed samples kept per estimate (the most recent).
+    pub window: usize,
+    /// A stopped driver moves off this long after the car ahead did [s].
+    pub reaction_s: f64,
+}
+
+impl Default for CfRolloutConfig {
+    fn default() -> Self {
+        CfRolloutConfig {
+            prior: Idm {
+                desired_speed_m_s: 13.9,
+                headway_s: 1.2,
+                accel_m_s2: 1.5,
+                decel_m_s2: 2.0,
+                standstill_gap_m: 2.0,
+            },
+            length_m: 5.0,
+            stop_decel_m_s2: 4.0,
+            max_ahead: 4,
+            sigma_floor_m: 0.3,
+            sigma_rate_m_s: 0.15,
+            window: 300,
+            reaction_s: 1.0,
+        }
+    }
+}
+
+/// Ensemble multipliers on (desired speed, headway, accel, decel): the nominal
+/// member first, then one-at-a-time and paired perturbations.
+const MEMBERS: [[f64; 4]; 9] = [
+    [1.0, 1.0, 1.0, 1.0],
+    [0.85, 1.0, 1.0, 1.0],
+    [1.15, 1.0, 1.0, 1.0],
+    [1.0, 0.7, 1.0, 1.0],
+    [1.0, 1.4, 1.0, 1.0],
+    [1.0, 1.0, 0.7, 1.0],
+    [1.0, 1.0, 1.3, 1.0],
+    [0.9, 1.25, 0.8, 1.2],
+    [1.1, 0.8, 1.2, 0.8],
+];
+
+/// A bounded window of samples and its quantile.
+#[derive(Debug, Clone, Default)]
+struct Samples(Vec<f64>);
+
+impl Samples {
+    fn push(&mut self, x: f64, window: usize) {
+        if x.is_finite() {
+            if self.0.len() == window {
+                self.0.remove(0);
+            }
+            self.0.push(x);
+        }
+    }
+    fn quantile(&self, q: f64) -> Option<f64> {
+        if self.0.len() < 5 {
+            return None;
+        }
+        let mut s = self.0.clone();
+        s.sort_by(f64::total_cmp);
+        Some(s[((s.len() - 1) as f64 * q).round() as usize])
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct CfRollout {
+    cfg: CfRolloutConfig,
+    speeds: Samples,
+    accels: Samples,
+    decels: Samples,
+    headways: Samples,
+    last_lead: Option<(f64, f64)>,
+    lead_accel: f64,
+    yellow: PwConfig,
+}
+
+impl CfRollout {
+    pub fn new(cfg: CfRolloutConfig) -> Self {
+        CfRollout {
+            cfg,
+            speeds: Samples::default(),
+            accels: Samples::default(),
+            decels: Samples::default(),
+            headways: Samples::default(),
+            last_lead: None,
+            lead_accel: 0.0,
+            yellow: PwConfig::default(),
+        }
+    }
+
+    /// The drivers' parameters as estimated from everything observed so far.
+    pub fn estimate(&self) -> Idm {
+        let p = self.cfg.prior;
+        Idm {
+            desired_speed_m_s: self
+                .speeds
+                .quantile(0.95)
+                .map_or(p.desired_speed_m_s, |v| v.clamp(8.0, 40.0)),
+            headway_s: self
+                .headways
+                .quantile(0.5)
+                .map_or(p.headway_s, |h| h.clamp(0.5, 3.0)),
+            accel_m_s2: self
+                .accels
+                .quantile(0.9)
+                .map_or(p.accel_m_s2, |a| a.clamp(0.5, 4.0)),
+            decel_m_s2: self
+                .decels
+                .quantile(0.9)
+                .map_or(p.decel_m_s2, |b| b.clamp(1.0, 5.0)),
+            standstill_gap_m: p.standstill_gap_m,
+        }
+    }
+
+    /// Learn from one observation (only what it holds: the present).
+    fn absorb(&mut self, obs: &Observation) {
+        let w = self.cfg.window;
+        let t = obs.time_s;
+        if let Some(l) = obs
+            .preceding
+            .filter(|l| l.pos_m.is_finite() && l.speed_m_s.is_finite())
+        {
+            self.speeds.push(l.speed_m_s, w);
+            self.lead_accel = 0.0;
+            if let Some((t0, v0)) = self.last_lead {
+                let dt = t - t0;
+                if dt > 0.05 && dt < 3.0 {
+                    let a = (l.speed_m_s - v0) / dt;
+                    self.lead_accel = a.clamp(-9.0, 5.0);
+                    if a > 0.2 && v0 < 0.5 * self.estimate().desired_speed_m_s {
+                        self.accels.push(a, w);
+                    } else if a < -0.5 {
+                        self.decels.push(-a, w);
+                    }
+                }
+            }
+            self.last_lead = Some((t, l.speed_m_s));
+        } else {
+            self.last_lead = None;
+        }
+        let mut ahead: Vec<(f64, f64)> = obs
+            .connected
+            .iter()
+            .filter(|c| c.pos_m.is_finite() && c.speed_m_s.is_finite())
+            .map(|c| (c.pos_m, c.speed_m_s))
+            .collect();
+        ahead.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for &(_, v) in &ahead {
+            self.speeds.push(v, w);
+        }
+        // Steady following between consecutive connected vehicles: headway sample.
+        for pair in ahead.windows(2) {
+            let ((xf, vf), (xl, vl)) = (pair[0], pair[1]);
+            let gap = xl - self.cfg.length_m - xf;
+            if vf > 5.0 && (vf - vl).abs() < 1.0 && gap > 0.0 && gap < 60.0 {
+                self.headways
+                    .push((gap - self.cfg.prior.standstill_gap_m) / vf, w);
+            }
+        }
+    }
+}
+
+impl Default for CfRollout {
+    fn default() -> Self {
+        CfRollout::new(CfRolloutConfig::default())
+    }
+}
+
+/// One vehicle of the rollout: rear bumper, speed.
+#[derive(Debug, Clone, Copy)]
+struct Car {
+    rear: f64,
+    v: f64,
+}
+
+impl Predictor for CfRollout {
+    fn predict(&mut self, obs: &Observation, horizon_s: f64, dt_s: f64) -> LeadPrediction {
+        self.absorb(obs);
+        let n = (horizon_s / dt_s).round() as usize + 1;
+        let t0 = obs.time_s;
+        let len = self.cfg.length_m;
+        let Some(lead) = obs
+            .preceding
+            .filter(|l| l.pos_m.is_finite() && l.speed_m_s.is_finite())
+        else {
+            // Nothing in sight: a phantom far ahead at the ego's speed, as constant-speed.
+            let v = obs.ego.speed_m_s;
+            return LeadPrediction {
+                t0_s: t0,
+                dt_s,
+                pos_m: (0..n)
+                    .map(|k| obs.ego.pos_m + 500.0 + v * k as f64 * dt_s)
+                    .collect(),
+                speed_m_s: vec![v; n],
+                sigma_pos_m: (0..n).map(|k| 0.5 * k as f64 * dt_s).collect(),
+                source: "cf-rollout".into(),
+            };
+        };
+        // The chain ahead of the lead: connected vehicles whose rear is ahead of the
+        // lead's front (the lead itself, if connected, is thereby skipped).
+        let mut ahead: Vec<Car> = obs
+            .connected
+            .iter()
+            .filter(|c| c.pos_m.is_finite() && c.speed_m_s.is_finite())
+            .map(|c| Car {
+                rear: c.pos_m - len,
+                v: c.speed_m_s.max(0.0),
+            })
+            .filter(|c| c.rear > lead.pos_m + len + 0.5)
+            .collect();
+        ahead.sort_by(|a, b| a.rear.total_cmp(&b.rear));
+        // Only a vehicle directly ahead is a leader: behind a larger gap than the
+        // drivers' headway explains there are cars nobody broadcasts, and
+        // following the far one through them would close the gap in the rollout.
+        let lead_car = Car {
+            rear: lead.pos_m,
+            v: lead.speed_m_s.max(0.0),
+        };
+        let est = self.estimate();
+        let mut chain = Vec::new();
+        let mut follower = lead_car;
+        for c in ahead {
+            let gap = c.rear - (follower.rear + len);
+            let explained = est.standstill_gap_m + 1.5 * est.headway_s * follower.v + 10.0;
+            if gap > explained || chain.len() == self.cfg.max_ahead {
+                break;
+            }
+            chain.push(c);
+            follower = c;
+        }
+        chain.reverse(); // front-most first
+        chain.push(lead_car);
+        let plans: Vec<SignalPlan> = obs
+            .signals
+            .iter()
+            .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
+            .collect();
+        let queue = self.unseen_queue(&chain, &plans, t0);
+        // Nobody is assumed to want to drive slower than the lead does now.
+        let mut base = self.estimate();
+        base.desired_speed_m_s = base.desired_speed_m_s.max(lead.speed_m_s);
+        let mut runs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(MEMBERS.len());
+        for m in MEMBERS {
+            let idm = Idm {
+                desired_speed_m_s: base.desired_speed_m_s * m[0],
+                headway_s: base.headway_s * m[1],
+                accel_m_s2: base.accel_m_s2 * m[2],
+                decel_m_s2: base.decel_m_s2 * m[3],
+                standstill_gap_m: base.standstill_gap_m,
+            };
+            runs.push(self.roll(&chain, &plans, queue, idm, t0, n, dt_s));
+        }
+        let (pos, speed) = runs[0].clone();
+        let sigma = (0..n)
+            .map(|k| {
+                let mean = runs.iter().map(|r| r.0[k]).sum::<f64>() / runs.len() as f64;
+                let var =
+                    runs.iter().map(|r| (r.0[k] - mean).powi(2)).sum::<f64>() / runs.len() as f64;
+                var.sqrt() + self.cfg.sigma_floor_m + self.cfg.sigma_rate_m_s * k as f64 * dt_s
+            })
+            .collect();
+        LeadPrediction {
+            t0_s: t0,
+            dt_s,
+            pos_m: pos,
+            speed_m_s: speed,
+            sigma_pos_m: sigma,
+            source: "cf-rollout".into(),
+        }
+    }
+}
+
+/// A queue of vehicles the ego cannot see, standing ahead of the lead until
+/// `release_s`: its tail (a rear bumper) at `tail_m`.
+#[derive(Debug, Clone, Copy)]
+struct Queue {
+    tail_m: f64,
+    release_s: f64,
+}
+
+impl CfRollout {
+    /// The queue ahead of the lead that its own motion gives away when no
+    /// observed vehicle explains it: a lead stopped, or braking to stop, well
+    /// before a stop line stands behind unseen cars. They leave one after the
+    /// other once the line opens, `STARTUP_S` apart, a jam spacing of
+    /// `length + s0 + 0.5` m each.
+    fn unseen_queue(&self, chain: &[Car], plans: &[SignalPlan], t0: f64) -> Option<Queue> {
+        const STARTUP_S: f64 = 1.5;
+        let lead = *chain.last()?;
+        let front = lead.rear + self.cfg.length_m;
+        let seen_ahead = chain.len() > 1 && chain[chain.len() - 2].rear - front < 20.0;
+        if seen_ahead {
+            return None;
+        }
+        let line = plans
+            .iter()
+            .map(|p| p.pos_m)
+            .filter(|&x| x > front + 8.0 && x < front + 250.0)
+            .min_by(f64::total_cmp)?;
+        let b = -self.lead_accel;
+        let stop_at = if lead.v < 1.0 {
+            front
+        } else if b > 0.3 {
+            front + lead.v * lead.v / (2.0 * b)
+        } else {
+            return None;
+        };
+        if stop_at > line - 8.0 {
+            return None;
+        }
+        let jam = self.cfg.length_m + self.cfg.prior.standstill_gap_m + 0.5;
+        let ahead = ((line - stop_at) / jam).floor().max(1.0);
+        let opens = plans
+            .iter()
+            .filter(|p| (p.pos_m - line).abs() < 1e-6)
+            .filter_map(|p| p.closed.map(|(_, until)| until))
+            .fold(t0, f64::max);
+        let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
+        let release_s = if lead.v < 1.0 && !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0))
+        {
+            // Green already: the start-up wave has been travelling since it opened.
+            t0 + STARTUP_S
+        } else {
+            opens + ahead * STARTUP_S
+        };
+        Some(Queue {
+            tail_m: stop_at + self.cfg.prior.standstill_gap_m,
+            release_s,
+        })
+    }
+
+    /// Roll `chain` (front-most first, the lead last) forward `n` grid points of
+    /// `dt`; the lead's positions and speeds.
+    #[allow(clippy::too_many_arguments)]
+    fn roll(
+        &self,
+        chain: &[Car],
+        plans: &[SignalPlan],
+        queue: Option<Queue>,
+        idm: Idm,
+        t0: f64,
+        n: usize,
+        dt: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let len = self.cfg.length_m;
+        let mut cars = chain.to_vec();
+        let last = cars.len() - 1;
+        // A stopped driver moves off a reaction time after what held it moved or
+        // cleared (start-up wave of a queue): since when each one's way is clear.
+        let mut clear_since: Vec<Option<f64>> = vec![None; cars.len()];
+        let (mut pos, mut speed) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for k in 0..n {
+            pos.push(cars[last].rear);
+            speed.push(cars[last].v);
+            if k + 1 == n {
+                break;
+            }
+            let t = t0 + k as f64 * dt;
+            let mut next = cars.clone();
+            for i in 0..cars.len() {
+                let me = cars[i];
+                let front = me.rear + len;
+                let mut ahead = (i > 0).then(|| (cars[i - 1].rear - front, cars[i - 1].v));
+                if let Some(q) = queue.filter(|q| i == last && t < q.release_s) {
+                    let gap = q.tail_m - front;
+                    if ahead.is_none_or(|(g, _)| gap < g) {
+                        ahead = Some((gap.max(0.1), 0.0));
+                    }
+                }
+                for p in plans.iter().filter(|p| p.closed_at(t)) {
+                    let dist = p.pos_m - front;
+                    let can_stop = dist > me.v * me.v / (2.0 * self.cfg.stop_decel_m_s2);
+                    if dist > -0.5 && can_stop && ahead.is_none_or(|(g, _)| dist < g) {
+                        ahead = Some((dist.max(0.1), 0.0));
+                    }
+                }
+                let blocked = ahead.is_some_and(|(g, v_ahead)| v_ahead < 0.1 && g < 30.0);
+                clear_since[i] = if blocked {
+                    None
+                } else {
+                    clear_since[i].or(Some(t))
+                };
+                let waiting =
+                    me.v < 0.1 && clear_since[i].is_none_or(|c| t - c < self.cfg.reaction_s);
+                let mut a = if waiting { 0.0 } else { idm.accel(me.v, ahead) };
+                // The lead's measured acceleration carries over its first second.
+                if i == last {
+                    let w = (-(k as f64 * dt)).exp();
+                    a = w * self.lead_accel + (1.0 - w) * a;
+                }
+                let v = (me.v + a * dt).max(0.0);
+                next[i] = Car {
+                    rear: me.rear + 0.5 * (me.v + v) * dt,
+                    v,
+                };
+            }
+            cars = next;
+        }
+        (pos, speed)
+    }
+}
