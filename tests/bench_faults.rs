@@ -60,7 +60,7 @@ fn damaged_run_files_are_redone_and_never_reported() {
     // The report names the first damaged file it meets instead of showing it.
     let e = format!(
         "{:#}",
-        ecoshift::report::write_report(&paths, "quick").unwrap_err()
+        ecoshift::report::write_report(&paths, "quick", false).unwrap_err()
     );
     assert!(
         e.contains(&paths.results("quick").display().to_string()),
@@ -85,14 +85,14 @@ fn damaged_run_files_are_redone_and_never_reported() {
     flip_byte(&paths.results("quick").join("cycles.parquet"));
     let e = format!(
         "{:#}",
-        ecoshift::report::write_report(&paths, "quick").unwrap_err()
+        ecoshift::report::write_report(&paths, "quick", false).unwrap_err()
     );
     assert!(
         e.contains("cycles.parquet") && e.contains("tables.json"),
         "{e}"
     );
     ecoshift::runner::gather_experiment(&exp, &paths, false).unwrap();
-    ecoshift::report::write_report(&paths, "quick").unwrap();
+    ecoshift::report::write_report(&paths, "quick", false).unwrap();
 }
 
 #[test]
@@ -134,10 +134,11 @@ fn an_experiment_with_absurd_loop_settings_is_named() {
         ("budget_s = nan", "loop.budget_s"),
         ("control_period_s = 0", "loop.control_period_s"),
     ] {
-        let p = dir.join("x.toml");
+        // A copy of quick.toml: named as its `name` says.
+        let p = dir.join("quick.toml");
         std::fs::write(&p, format!("{text}\n[loop]\n{}\n", loop_with(bad))).unwrap();
         let e = format!("{:#}", Experiment::load(&p).unwrap_err());
-        assert!(e.contains("x.toml") && e.contains(field), "{e}");
+        assert!(e.contains("quick.toml") && e.contains(field), "{e}");
     }
 }
 

@@ -66,7 +66,7 @@ fn bench_writes_tables_resumes_and_recovers_from_interruption() {
         assert_eq!(a.key, b.key);
         assert_eq!(a.metrics.energy_wh, b.metrics.energy_wh, "{}", a.key);
     }
-    ecoshift::report::write_report(&paths, "quick").unwrap();
+    ecoshift::report::write_report(&paths, "quick", false).unwrap();
     assert!(paths.reports("quick").join("report.md").is_file());
 }
 

@@ -4,12 +4,35 @@ use std::path::PathBuf;
 
 pub use ecoshift_testkit::{repo, scenario, vehicle, Situation};
 
-/// A fresh output directory for one test.
+/// A fresh output directory for one test, inside this test process's own
+/// temporary directory, which is removed when the process exits (passing or
+/// failing: the test harness leaves through `exit`), so `cargo test` leaves
+/// nothing in the system temp folder.
 pub fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ecoshift-it-{name}-{}", std::process::id()));
+    let d = process_dir().join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("temp dir");
     d
+}
+
+/// `<temp>/ecoshift-it-XXXXXX/`, created once per process and removed at its exit.
+fn process_dir() -> &'static std::path::Path {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    extern "C" fn remove_at_exit() {
+        if let Some(d) = DIR.get() {
+            let _ = std::fs::remove_dir_all(d);
+        }
+    }
+    DIR.get_or_init(|| {
+        let d = tempfile::Builder::new()
+            .prefix("ecoshift-it-")
+            .tempdir()
+            .expect("temp dir")
+            .keep();
+        // SAFETY: registers a plain `extern "C" fn` that only reads a static.
+        unsafe { libc::atexit(remove_at_exit) };
+        d
+    })
 }
 
 /// The settings a test runs `kind` with: the defaults, except for `external`,

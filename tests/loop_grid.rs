@@ -12,7 +12,8 @@ use ecoshift_tests::{repo, scratch};
 fn experiment(name: &str, body: &str) -> Result<Experiment, String> {
     let dir = scratch(name);
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("exp.toml");
+    // Named after the experiment: an experiment is its file.
+    let path = dir.join(format!("{name}.toml"));
     let text = format!(
         "name = \"{name}\"\nsuites = [\"cycles/udds\"]\nvehicles = [\"three-speed\"]\n\
          predictor = \"constant-speed\"\n{body}"
@@ -43,7 +44,7 @@ fn a_longer_strategy_horizon_than_the_prediction_is_rejected_at_load() {
     )
     .unwrap_err();
     for needle in [
-        "exp.toml",
+        "grid-long.toml",
         "strategy `miqp` preset `long`",
         "`mpc.horizon_s` = 10",
         "`loop.horizon_s` = 8",

@@ -122,7 +122,7 @@ fn shards_then_gather_equal_a_single_process_bench() {
             assert_eq!(a, b, "{f}: row {i}");
         }
     }
-    ecoshift::report::write_report(&sharded, "quick").unwrap();
+    ecoshift::report::write_report(&sharded, "quick", false).unwrap();
     assert!(sharded.reports("quick").join("report.md").is_file());
 
     // A killed shard loses only its unfinished runs: drop one summary, rerun that

@@ -32,7 +32,7 @@ fn experiment(kind: &str, values: &str, max_cycles: usize) -> Experiment {
         .replace("VALUES", values)
         .replace("MAXC", &max_cycles.to_string());
     let dir = ecoshift_tests::scratch(&format!("sweep-{kind}"));
-    let p = dir.join("e.toml");
+    let p = dir.join("sweep-test.toml");
     std::fs::write(&p, text).unwrap();
     Experiment::load(&p).unwrap()
 }

@@ -31,7 +31,8 @@ pub struct BenchArgs {
     /// report. Fails, naming the missing runs, unless every run has results.
     #[arg(long)]
     pub gather: bool,
-    /// With --gather: gather and report even when runs are missing (still listed).
+    /// With --gather: gather and report even when runs are missing (listed in the
+    /// warning and at the top of the report).
     #[arg(long, requires = "gather")]
     pub allow_partial: bool,
 }
@@ -98,13 +99,27 @@ pub fn bench(paths: &Paths, a: BenchArgs) -> Result<()> {
         }
     }
     if !a.no_report {
-        crate::report::write_report(paths, &exp.name)?;
-        println!(
-            "report -> {}",
-            paths.reports(&exp.name).join("report.md").display()
-        );
+        let c = crate::report::write_report(paths, &exp.name, a.allow_partial)?;
+        print_report_line(paths, &exp.name, &c);
     }
     Ok(())
+}
+
+/// `report -> reports/<name>/report.md`, saying how many runs a partial one lacks.
+fn print_report_line(paths: &Paths, name: &str, c: &crate::report::Coverage) {
+    let partial = if c.missing.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " (partial: {} of {} runs missing, listed at its top)",
+            c.missing.len(),
+            c.expected
+        )
+    };
+    println!(
+        "report -> {}{partial}",
+        paths.reports(name).join("report.md").display()
+    );
 }
 
 #[derive(Args)]
@@ -112,22 +127,119 @@ pub struct RunArgs {
     /// Scenario id (`suite/run`) or unique run name, e.g. `udds`.
     #[arg(long)]
     pub scenario: String,
+    /// Strategy to run.
     #[arg(long, value_enum)]
     pub strategy: StrategyKind,
     /// Vehicle name (vehicles/<name>.toml) or a path to a vehicle TOML file.
     #[arg(long)]
     pub vehicle: String,
-    #[arg(long, value_enum, default_value = "constant-speed")]
-    pub predictor: PredictorKind,
-    /// Strategy settings as a TOML file (default: the strategy's defaults).
+    /// Lead predictor (default: the experiment's for this strategy with
+    /// --experiment, else the paper's `ukf-pw`).
+    #[arg(long, value_enum)]
+    pub predictor: Option<PredictorKind>,
+    /// Run as in experiments/<NAME>.toml (or a path to an experiment file): its `[loop]` (budget, safety filter,
+    /// spacing...), its predictor, and the settings of its --strategy entry, so the
+    /// result equals that run's row in `bench NAME`.
+    #[arg(long, value_name = "NAME")]
+    pub experiment: Option<String>,
+    /// With --experiment: which of its entries of --strategy (its `preset`;
+    /// default: the first entry of that kind covering --scenario and --vehicle).
+    #[arg(long, requires = "experiment")]
+    pub preset: Option<String>,
+    /// Strategy settings as a TOML file (default: the experiment entry's, else the
+    /// strategy's defaults).
     #[arg(long)]
     pub settings: Option<std::path::PathBuf>,
+    /// Stop after N control cycles (default: the experiment's `max_cycles`, else
+    /// the whole scenario).
+    #[arg(long, value_name = "N")]
+    pub max_cycles: Option<usize>,
+    /// Seed of the run's random draws (default: the experiment's first seed, else 0).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
     /// Also write the run's tables under results/adhoc/.
     #[arg(long)]
     pub save: bool,
 }
 
+/// The strategy entry of `exp` that `run --experiment` uses: of kind `kind`, with
+/// preset `preset` if given, preferring one whose vehicles and suites cover the run.
+fn experiment_entry(
+    exp: &Experiment,
+    kind: StrategyKind,
+    preset: Option<&str>,
+    scenario: &str,
+    vehicle: &str,
+) -> Result<Option<crate::experiment::StrategySpec>> {
+    let of_kind: Vec<&crate::experiment::StrategySpec> = exp
+        .strategies
+        .iter()
+        .filter(|s| s.kind == kind && preset.map_or(true, |p| s.preset == p))
+        .collect();
+    if of_kind.is_empty() {
+        if let Some(p) = preset {
+            let presets: Vec<&str> = exp
+                .strategies
+                .iter()
+                .filter(|s| s.kind == kind)
+                .map(|s| s.preset.as_str())
+                .collect();
+            bail!(
+                "experiment `{}` has no `{}` entry with preset `{p}` (its `{}` presets: {})",
+                exp.name,
+                kind.name(),
+                kind.name(),
+                if presets.is_empty() {
+                    "none".to_owned()
+                } else {
+                    presets.join(", ")
+                }
+            );
+        }
+        return Ok(None);
+    }
+    let suite = scenario.split('/').next().unwrap_or("");
+    let covers = |s: &&crate::experiment::StrategySpec| {
+        s.vehicles
+            .as_ref()
+            .map_or(true, |v| v.iter().any(|x| x == vehicle))
+            && s.suites
+                .as_ref()
+                .map_or(true, |v| v.iter().any(|x| x == scenario || x == suite))
+    };
+    Ok(Some(
+        (*of_kind.iter().copied().find(covers).unwrap_or(of_kind[0])).clone(),
+    ))
+}
+
+/// The file of vehicle `name` (a name in vehicles/ or a path); when it does not
+/// exist, one error naming the path and listing the vehicles there are.
+pub fn vehicle_path(paths: &Paths, name: &str) -> Result<std::path::PathBuf> {
+    let p = paths.vehicle(name);
+    if p.is_file() {
+        return Ok(p);
+    }
+    let dir = paths.root.join("vehicles");
+    let mut known: Vec<String> = std::fs::read_dir(&dir)
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.path())
+                .filter(|f| f.extension().is_some_and(|x| x == "toml"))
+                .filter_map(|f| f.file_stem().map(|s| s.to_string_lossy().into_owned()))
+                .collect()
+        })
+        .unwrap_or_default();
+    known.sort();
+    bail!(
+        "no vehicle `{name}`: {} does not exist; the vehicles in {} are: {} (or give a path to a vehicle TOML file)",
+        p.display(),
+        dir.display(),
+        if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+    )
+}
+
 pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
+    vehicle_path(paths, &a.vehicle)?;
     let found = manifest::resolve(&paths.scenarios(), &a.scenario)?;
     if found.len() != 1 {
         bail!(
@@ -136,27 +248,59 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
             found.len()
         );
     }
-    let settings = match &a.settings {
-        Some(p) => {
-            crate::registry::read_settings_file(p, a.strategy, &LoopSettings::default().grid())?
-        }
-        None => toml::Table::new(),
+    let exp = match &a.experiment {
+        // A name (experiments/<name>.toml), or a path to an experiment file.
+        Some(name) if name.ends_with(".toml") => Some(Experiment::load(name.as_ref())?),
+        Some(name) => Some(Experiment::load(&paths.experiment(name))?),
+        None => None,
     };
+    let mut loop_settings = exp
+        .as_ref()
+        .map_or_else(LoopSettings::default, |e| e.loop_settings.clone());
+    if let Some(n) = a.max_cycles {
+        loop_settings.max_cycles = Some(n);
+    }
+    let entry = match &exp {
+        Some(e) => experiment_entry(e, a.strategy, a.preset.as_deref(), &found[0].0, &a.vehicle)?,
+        None => None,
+    };
+    if let (Some(e), None) = (&exp, &entry) {
+        eprintln!(
+            "note: experiment `{}` has no `{}` entry: its loop and predictor, the strategy's default settings",
+            e.name,
+            a.strategy.name()
+        );
+    }
+    let mut strategy = entry.unwrap_or_else(|| crate::experiment::StrategySpec {
+        kind: a.strategy,
+        preset: "cli".into(),
+        vehicles: None,
+        suites: None,
+        predictor: None,
+        settings: toml::Table::new(),
+    });
+    if let Some(p) = &a.settings {
+        strategy.settings =
+            crate::registry::read_settings_file(p, a.strategy, &loop_settings.grid())?;
+        strategy.preset = "cli".into();
+    }
+    let predictor = a
+        .predictor
+        .or(strategy.predictor)
+        .or(exp.as_ref().map(|e| e.predictor))
+        .unwrap_or(PredictorKind::UkfPw);
+    let seed = a
+        .seed
+        .or_else(|| exp.as_ref().and_then(|e| e.seeds.first().copied()))
+        .unwrap_or(0);
     let spec = RunSpec {
         scenario: found[0].0.clone(),
         scenario_path: found[0].1.clone(),
         vehicle: a.vehicle.clone(),
-        strategy: crate::experiment::StrategySpec {
-            kind: a.strategy,
-            preset: "cli".into(),
-            vehicles: None,
-            suites: None,
-            predictor: None,
-            settings,
-        },
-        predictor: a.predictor,
-        seed: 0,
-        loop_settings: LoopSettings::default(),
+        strategy,
+        predictor,
+        seed,
+        loop_settings,
         variant: None,
     };
     let out = execute(&spec, "adhoc", paths, &Cache::default());
@@ -192,6 +336,18 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
     if let Some(g) = crate::metrics::GapStats::of_cycles(&out.cycles) {
         println!("certified  {g}");
     }
+    println!(
+        "fallbacks  {} of {} cycles (status not a solution, or the harness replaced the plan)",
+        m.fallbacks, m.n_cycles
+    );
+    if m.n_cycles > 0 && m.fallbacks as usize >= m.n_cycles as usize {
+        bail!(
+            "every one of the {} cycles fell back (statuses {}): {} produced no usable plan, so these numbers measure the fallback controller, not the strategy",
+            m.n_cycles,
+            m.statuses,
+            r.strategy
+        );
+    }
     Ok(())
 }
 
@@ -202,7 +358,8 @@ pub enum ScenarioCommand {
     /// Details of one scenario (`suite/run`) or of every run of a suite.
     Show { name: String },
     /// Check every committed trace. Errors (unusable: time backwards, speed < 0,
-    /// positions inconsistent with speeds, ego not behind the lead) fail; warnings
+    /// positions inconsistent with speeds, ego not behind the lead, a recording cut
+    /// before the road's end, a scenario that cannot be loaded) fail; warnings
     /// (unusual but valid: a green wave, a red-light runner) are printed only.
     Validate {
         /// A suite or scenario (default: all).
@@ -234,8 +391,18 @@ pub fn scenarios(paths: &Paths, c: ScenarioCommand) -> Result<()> {
         "{:<24} {:>8} {:>9} {:>6} {:>8} {:>6} {:>13}",
         "scenario", "dur [s]", "dist [m]", "stops", "signals", "CV %", "lead v [m/s]"
     );
-    for (id, path) in list {
-        let sc = manifest::load_scenario(&path)?;
+    let mut broken = Vec::new();
+    for (id, path) in &list {
+        // One broken scenario must not hide the others: print it with its error
+        // and fail at the end.
+        let sc = match manifest::load_scenario(path) {
+            Ok(sc) => sc,
+            Err(e) => {
+                println!("{id:<24} error: {e}");
+                broken.push(id.clone());
+                continue;
+            }
+        };
         let vmax = sc.lead.speed.iter().copied().fold(0.0, f64::max);
         let vmin = sc.lead.speed.iter().copied().fold(f64::INFINITY, f64::min);
         let n_veh = sc.vehicles.len().max(1);
@@ -264,6 +431,14 @@ pub fn scenarios(paths: &Paths, c: ScenarioCommand) -> Result<()> {
             }
         }
     }
+    if !broken.is_empty() {
+        bail!(
+            "{} of {} scenarios cannot be loaded: {} (errors listed above)",
+            broken.len(),
+            list.len(),
+            broken.join(", ")
+        );
+    }
     Ok(())
 }
 
@@ -275,7 +450,16 @@ fn validate(paths: &Paths, name: Option<&str>) -> Result<()> {
     };
     let (mut bad, mut warned) = (0, 0);
     for (id, path) in &list {
-        let (_, findings) = validate_path(path)?;
+        // A scenario that cannot be loaded is one more failure: report it and go on.
+        let findings = match validate_path(path) {
+            Ok((_, f)) => f,
+            Err(e) => {
+                println!("FAIL  {id}");
+                println!("      {e}");
+                bad += 1;
+                continue;
+            }
+        };
         let errors = findings.iter().filter(|f| f.is_error()).count();
         let status = match (errors, findings.len()) {
             (0, 0) => "ok   ",
@@ -334,7 +518,7 @@ pub struct FitPowerArgs {
 }
 
 pub fn fit_power(paths: &Paths, a: FitPowerArgs) -> Result<()> {
-    let v = Vehicle::load(&paths.vehicle(&a.vehicle))?;
+    let v = Vehicle::load(&vehicle_path(paths, &a.vehicle)?)?;
     let f = v.power_fit;
     println!("P_drv ~ p00 + p10 w + p01 T + p11 w T  (W; w in rad/s, T in Nm)");
     println!(
@@ -372,7 +556,12 @@ pub fn fit_power(paths: &Paths, a: FitPowerArgs) -> Result<()> {
 
 #[derive(Args)]
 pub struct ReportArgs {
+    /// Experiment name (experiments/<name>.toml, results in results/<name>/) or `all` (= paper).
     pub experiment: String,
+    /// Report even when some of the experiment's runs have no results; the report
+    /// then lists the missing runs at its top (without it, `report` fails naming them).
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 pub fn report(paths: &Paths, a: ReportArgs) -> Result<()> {
@@ -381,11 +570,8 @@ pub fn report(paths: &Paths, a: ReportArgs) -> Result<()> {
     } else {
         a.experiment
     };
-    crate::report::write_report(paths, &name)?;
-    println!(
-        "report -> {}",
-        paths.reports(&name).join("report.md").display()
-    );
+    let c = crate::report::write_report(paths, &name, a.allow_partial)?;
+    print_report_line(paths, &name, &c);
     Ok(())
 }
 
@@ -433,7 +619,7 @@ pub fn export(paths: &Paths, a: ExportArgs) -> Result<()> {
         );
     }
     let sc = manifest::load_scenario(&found[0].1)?;
-    let veh = Vehicle::load(&paths.vehicle(&a.vehicle))?;
+    let veh = Vehicle::load(&vehicle_path(paths, &a.vehicle)?)?;
     // capture_instance runs the default loop.
     let grid = LoopSettings::default().grid();
     let table: toml::Table = match &a.settings {
@@ -486,7 +672,7 @@ pub fn export(paths: &Paths, a: ExportArgs) -> Result<()> {
 
 #[derive(Subcommand)]
 pub enum PredictionCommand {
-    /// RMSE of ukf-pw, constant-speed and constant-acceleration at horizons 1-10 s,
+    /// RMSE of ukf-pw, constant-speed, constant-acceleration and cf-rollout at horizons 1-10 s,
     /// for connected shares 0/25/50/100 %, plus coverage of +-beta sigma.
     Eval {
         /// Suite or scenario id.
@@ -520,14 +706,15 @@ pub fn prediction(paths: &Paths, c: PredictionCommand) -> Result<()> {
 pub struct SlurmArgs {
     /// Experiment name (experiments/<name>.toml).
     pub experiment: String,
-    /// Array tasks = shards (default: min(8, number of runs)).
+    /// Array tasks = shards (default: min(8, number of runs); capped at the number of runs).
     #[arg(long)]
     pub array: Option<usize>,
     /// Slurm partition (default: the cluster's default partition).
     #[arg(long)]
     pub partition: Option<String>,
-    /// Time limit per array task, HH:MM:SS or D-HH:MM:SS (default: 3x the largest
-    /// shard's estimated cost over its CPUs, plus 10 minutes).
+    /// Time limit per array task, HH:MM:SS or D-HH:MM:SS (default: 3x the slowest
+    /// shard's estimated wall time, plus 10 minutes: its cost over its CPUs, but at
+    /// least its longest run's, since one run uses one core).
     #[arg(long)]
     pub time: Option<String>,
     /// CPUs per array task (= the shard's --jobs).
@@ -566,9 +753,9 @@ pub fn slurm(paths: &Paths, a: SlurmArgs) -> Result<()> {
         bail!("experiment `{}` has no runs", exp.name);
     }
     let keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
-    let n = a.array.unwrap_or_else(|| specs.len().min(8));
-    if n == 0 {
-        bail!("--array must be at least 1");
+    let (n, capped) = crate::slurm::shard_count(a.array, specs.len())?;
+    if let Some(note) = capped {
+        println!("{note}");
     }
     if a.cpus_per_task == 0 {
         bail!("--cpus-per-task must be at least 1");
@@ -600,7 +787,12 @@ pub fn slurm(paths: &Paths, a: SlurmArgs) -> Result<()> {
             validate_time(&t)?;
             t
         }
-        None => format_time(3.0 * max_load / a.cpus_per_task as f64 + 600.0),
+        None => format_time(crate::slurm::default_time_s(
+            &items,
+            &shard_of,
+            n,
+            a.cpus_per_task,
+        )),
     };
     let binary = match a.binary {
         Some(b) => b,
@@ -632,12 +824,6 @@ pub fn slurm(paths: &Paths, a: SlurmArgs) -> Result<()> {
         max_load,
         loads.iter().copied().fold(f64::INFINITY, f64::min)
     );
-    if n > specs.len() {
-        println!(
-            "note: {n} shards for {} runs: some shards are empty",
-            specs.len()
-        );
-    }
     if binary.components().any(|c| c.as_os_str() == "debug") {
         println!(
             "note: {} is a debug build; build with `cargo build --release` (or pass --binary)",

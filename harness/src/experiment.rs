@@ -81,6 +81,18 @@ impl Experiment {
             let line = ecoshift_models::error::toml_error_line(&text, &e).unwrap_or(0);
             anyhow::anyhow!("{}:{line}: {}", path.display(), e.message())
         })?;
+        // An experiment is its file: `bench`, `report` and `slurm` find it by the
+        // file's name and write results/<name>/ by the `name` inside, so the two
+        // must agree (a copy saved as mine.toml would otherwise run as its original).
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        if exp.name != stem {
+            bail!(
+                "{}: field `name`: `{}` differs from the file name `{stem}`; an experiment is named by its file (experiments/<name>.toml): set `name = \"{stem}\"`, or save the file as {}.toml",
+                path.display(),
+                exp.name,
+                exp.name
+            );
+        }
         if exp.strategies.is_empty() {
             bail!(
                 "{}: field `strategies`: expected at least one strategy",
@@ -146,4 +158,47 @@ fn check_loop(l: &crate::sim::LoopSettings, path: &Path) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The experiments in `dir` (normally `experiments/`): the stems of its `*.toml`
+/// files, sorted; empty when the folder does not exist.
+pub fn available(dir: &Path) -> Vec<String> {
+    let mut out: Vec<String> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter_map(|p| p.file_stem().and_then(|s| s.to_str()).map(str::to_owned))
+        .collect();
+    out.sort();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_name_that_differs_from_the_file_is_an_error_naming_both() {
+        let dir = tempfile::tempdir().unwrap();
+        let quick =
+            std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../experiments/quick.toml");
+        let text = std::fs::read_to_string(&quick).unwrap();
+        assert!(text.contains("name = \"quick\""));
+        let mine = dir.path().join("mine.toml");
+        std::fs::write(&mine, &text).unwrap();
+        let e = format!("{:#}", Experiment::load(&mine).unwrap_err());
+        for needle in [
+            mine.display().to_string(),
+            "`quick`".into(),
+            "`mine`".into(),
+        ] {
+            assert!(e.contains(&needle), "{needle} not in: {e}");
+        }
+        // Renamed inside too, it is an experiment of its own.
+        std::fs::write(&mine, text.replace("name = \"quick\"", "name = \"mine\"")).unwrap();
+        assert_eq!(Experiment::load(&mine).unwrap().name, "mine");
+        assert_eq!(available(dir.path()), ["mine"]);
+    }
 }

@@ -173,15 +173,18 @@ impl Drop for BenchLock {
 mod tests {
     use super::*;
 
-    fn dir(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("ecoshift-lock-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        d
+    /// A fresh directory, removed when the guard drops.
+    fn dir(name: &str) -> tempfile::TempDir {
+        tempfile::Builder::new()
+            .prefix(&format!("ecoshift-lock-{name}-"))
+            .tempdir()
+            .unwrap()
     }
 
     #[test]
     fn a_second_holder_is_refused_naming_the_pid() {
-        let p = dir("second").join("bench.lock");
+        let d = dir("second");
+        let p = d.path().join("sub").join("bench.lock");
         let held = BenchLock::acquire(&p, "bench quick").unwrap();
         let err = BenchLock::acquire(&p, "bench quick")
             .unwrap_err()
@@ -198,7 +201,8 @@ mod tests {
 
     #[test]
     fn stale_locks_from_dead_pids_or_torn_files_are_taken_over() {
-        let p = dir("stale").join("bench.lock");
+        let d = dir("stale");
+        let p = d.path().join("bench.lock");
         std::fs::create_dir_all(p.parent().unwrap()).unwrap();
         // A child that has exited and been reaped: its pid is dead.
         let mut child = std::process::Command::new("true").spawn().unwrap();

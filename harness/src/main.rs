@@ -60,6 +60,7 @@ enum Command {
 }
 
 fn main() {
+    reset_sigpipe();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()),
@@ -69,6 +70,18 @@ fn main() {
     if let Err(e) = real_main() {
         eprintln!("error: {e:#}");
         std::process::exit(1);
+    }
+}
+
+/// Rust ignores SIGPIPE, so a write to a closed pipe (`ecoshift scenarios list |
+/// head -1`) fails and `println!` panics. Restoring the default action makes the
+/// process end quietly on it (status 141, as `ls | head` does), for every command.
+fn reset_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any other thread exists;
+    // SIG_DFL is a valid disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 

@@ -90,6 +90,52 @@ pub fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[idx]
 }
 
+/// How far past the loop's budget a cycle (problem building + solve) may end
+/// and still count as within it [s]: 20 ms, whatever the budget.
+///
+/// A strategy with a time limit (`miqp`, `enum`, the NLP solvers) reads the clock
+/// between branch-and-bound nodes or iterations, so a cycle stopped correctly at
+/// the limit ends one node or iteration plus the return of its plan after it. That
+/// slack is the length of one node, not a share of the budget, so the tolerance
+/// is absolute. Measured on the 2-core benchmark machine, 1 s budget
+/// (`results/paper`, `results/miqp-seeds`): `miqp` overshoots by ~10 ms at p50
+/// and by more than 20 ms on 2.4 % of its 1 590 cycles, `enum` by at most 15.6 ms.
+/// A cycle beyond this tolerance did overrun: a node that could not be
+/// interrupted (`miqp` with the piecewise McCormick formulation, whose nodes are
+/// longer, on 197 of its 269 cycles), or a plan that came too late to be used. The
+/// report's solve-time table states it ([`over_budget_rule`]).
+pub const OVER_BUDGET_TOLERANCE_S: f64 = 0.020;
+
+/// A cycle that took `elapsed_s` (build + solve) is over a budget of `budget_s`
+/// when it ran past the budget by more than [`OVER_BUDGET_TOLERANCE_S`].
+pub fn over_budget(elapsed_s: f64, budget_s: f64) -> bool {
+    elapsed_s > budget_s + OVER_BUDGET_TOLERANCE_S
+}
+
+/// The rule in words, for table headers: `> 1 s + 20 ms`.
+pub fn over_budget_rule(budget_s: f64) -> String {
+    format!(
+        "> {} + {}",
+        format_duration(budget_s),
+        format_duration(OVER_BUDGET_TOLERANCE_S)
+    )
+}
+
+/// `1 s`, `2.5 s`, `250 ms`, `20 ms`.
+pub fn format_duration(s: f64) -> String {
+    if s >= 1.0 {
+        format!("{} s", fmt_num(s))
+    } else {
+        format!("{} ms", fmt_num(s * 1e3))
+    }
+}
+
+/// `1`, `0.25`, `20`: no trailing zeros.
+fn fmt_num(x: f64) -> String {
+    let s = format!("{x:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
 pub fn compute(trace: &RunTrace, limits: SpacingLimits, budget_s: f64, dt: f64) -> RunMetrics {
     let s = &trace.steps;
     let mut m = RunMetrics::default();
@@ -154,7 +200,7 @@ pub fn compute(trace: &RunTrace, limits: SpacingLimits, budget_s: f64, dt: f64) 
     }
     m.over_budget = c
         .iter()
-        .filter(|r| r.solve_s + r.build_s > budget_s)
+        .filter(|r| over_budget(r.build_s + r.solve_s, budget_s))
         .count() as u32;
     m.fallbacks = c
         .iter()
@@ -231,6 +277,18 @@ impl std::fmt::Display for GapStats {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cycle_stopped_at_its_time_limit_is_not_over_budget() {
+        // miqp on a 1 s budget: stopped at the limit, 7 ms late (issue 27).
+        assert!(!over_budget(1.007, 1.0));
+        assert!(!over_budget(1.0 + OVER_BUDGET_TOLERANCE_S, 1.0));
+        assert!(over_budget(1.0 + OVER_BUDGET_TOLERANCE_S + 1e-3, 1.0));
+        assert!(over_budget(0.5, 0.25));
+        assert_eq!(over_budget_rule(1.0), "> 1 s + 20 ms");
+        assert_eq!(over_budget_rule(0.25), "> 250 ms + 20 ms");
+        assert_eq!(over_budget_rule(2.5), "> 2.5 s + 20 ms");
+    }
 
     #[test]
     fn gap_stats_skip_cycles_without_a_finite_gap() {

@@ -13,7 +13,9 @@ use ecoshift_models::prediction::Predictor;
 use ecoshift_models::scenario::Scenario;
 use ecoshift_models::strategy::Strategy;
 use ecoshift_models::Vehicle;
-use ecoshift_prediction::{ConstantAcceleration, ConstantSpeed, Oracle, PwConfig, UkfPw};
+use ecoshift_prediction::{
+    CfRollout, ConstantAcceleration, ConstantSpeed, Oracle, PwConfig, UkfPw,
+};
 use ecoshift_strategies::dp::{Dp, DpSettings};
 use ecoshift_strategies::dp_mpc::{DpMpc, DpMpcSettings};
 use ecoshift_strategies::enumerate::{Enum, EnumSettings};
@@ -290,6 +292,9 @@ pub enum PredictorKind {
     UkfPw,
     ConstantSpeed,
     ConstantAcceleration,
+    /// The observed vehicles ahead (lead, connected) rolled forward by IDM with
+    /// parameters estimated online, stopping at closed stop lines (SPaT).
+    CfRollout,
     /// The true future: an explicitly labelled oracle, for ablations.
     Oracle,
 }
@@ -300,6 +305,7 @@ impl PredictorKind {
             PredictorKind::UkfPw => "ukf-pw",
             PredictorKind::ConstantSpeed => "constant-speed",
             PredictorKind::ConstantAcceleration => "constant-acceleration",
+            PredictorKind::CfRollout => "cf-rollout",
             PredictorKind::Oracle => "oracle",
         }
     }
@@ -309,6 +315,7 @@ impl PredictorKind {
             PredictorKind::UkfPw => Box::new(UkfPw::new(PwConfig::default())),
             PredictorKind::ConstantSpeed => Box::new(ConstantSpeed::default()),
             PredictorKind::ConstantAcceleration => Box::new(ConstantAcceleration::default()),
+            PredictorKind::CfRollout => Box::new(CfRollout::default()),
             PredictorKind::Oracle => Box::new(Oracle {
                 lead: sc.lead.clone(),
             }),

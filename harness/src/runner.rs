@@ -581,6 +581,8 @@ pub fn run_experiment(
         &dir.join("experiment.toml"),
         toml::to_string_pretty(exp)?.as_bytes(),
     )?;
+    // Every shard's keys, not only this shard's: what a complete report covers.
+    write_expected_runs(paths, &exp.name, &keys)?;
     let provenance = crate::provenance::Provenance::collect(paths);
     if let Some(shard) = opts.shard {
         let mine = shard_of_specs(&specs, &keys, shard.count);
@@ -778,6 +780,55 @@ pub fn read_shard_records(paths: &Paths, exp: &str) -> Vec<ShardRecord> {
     out
 }
 
+/// `results/<exp>/expected_runs.json`: the key of every run of the experiment as
+/// it was benched (all shards' runs), written when a bench starts and by every
+/// gather. `report` compares the completed runs with it, so a results folder
+/// moved away from the repository still knows which of its runs are missing.
+pub const EXPECTED_RUNS: &str = "expected_runs.json";
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ExpectedRuns {
+    pub experiment: String,
+    pub keys: Vec<String>,
+}
+
+pub fn write_expected_runs(paths: &Paths, exp: &str, keys: &[String]) -> Result<()> {
+    let mut keys = keys.to_vec();
+    keys.sort();
+    write_json(
+        &paths.results(exp).join(EXPECTED_RUNS),
+        &ExpectedRuns {
+            experiment: exp.to_owned(),
+            keys,
+        },
+    )
+}
+
+/// The recorded run keys (`Ok(None)` for results benched before they were
+/// recorded; an error naming the file when it is damaged).
+pub fn read_expected_runs(paths: &Paths, exp: &str) -> Result<Option<Vec<String>>> {
+    let f = paths.results(exp).join(EXPECTED_RUNS);
+    let bytes = match std::fs::read(&f) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => bail!("{}: cannot read: {e}", f.display()),
+    };
+    let rec: ExpectedRuns = serde_json::from_slice(&bytes).map_err(|e| {
+        anyhow::anyhow!(
+            "{}: not a list of expected runs: {e}; `bench {exp} --gather` rewrites it",
+            f.display()
+        )
+    })?;
+    if rec.experiment != exp {
+        bail!(
+            "{}: lists the runs of experiment `{}`, not `{exp}`; `bench {exp} --gather` rewrites it",
+            f.display(),
+            rec.experiment
+        );
+    }
+    Ok(Some(rec.keys))
+}
+
 /// Which of an experiment's runs have no trustworthy `summary.json` yet.
 pub fn missing_runs(exp: &Experiment, paths: &Paths) -> Result<(Vec<String>, Vec<String>)> {
     let specs = expand(exp, paths)?;
@@ -841,6 +892,7 @@ pub fn gather_experiment(
     }
     let dir = paths.results(&exp.name);
     std::fs::create_dir_all(&dir)?;
+    write_expected_runs(paths, &exp.name, &keys)?;
     write_json(
         &dir.join("provenance.json"),
         &crate::provenance::Provenance::collect(paths),

@@ -72,6 +72,45 @@ pub fn format_time(seconds: f64) -> String {
     }
 }
 
+/// Array tasks for `runs` runs: `requested` (default min(8, runs)), capped at
+/// `runs` (a shard beyond the run count would be empty); the note says so.
+pub fn shard_count(requested: Option<usize>, runs: usize) -> Result<(usize, Option<String>)> {
+    let n = requested.unwrap_or_else(|| runs.min(8));
+    if n == 0 {
+        bail!("--array must be at least 1");
+    }
+    if n > runs {
+        return Ok((
+            runs.max(1),
+            Some(format!(
+                "note: --array {n} for {runs} runs: using {} array tasks (one run each)",
+                runs.max(1)
+            )),
+        ));
+    }
+    Ok((n, None))
+}
+
+/// The default time limit per array task [s]: 3x the slowest shard's estimated
+/// wall time plus 10 minutes. A shard runs its runs on `cpus` cores, but one run
+/// uses one core: its wall time is at least its longest run's estimate, however
+/// many CPUs it has. `items` are (key, estimated cost [s]); `shard_of` their
+/// 1-based shards, of `n`.
+pub fn default_time_s(items: &[(String, f64)], shard_of: &[usize], n: usize, cpus: usize) -> f64 {
+    let mut load = vec![0.0f64; n];
+    let mut longest = vec![0.0f64; n];
+    for ((_, c), &k) in items.iter().zip(shard_of) {
+        load[k - 1] += c;
+        longest[k - 1] = longest[k - 1].max(*c);
+    }
+    let wall = load
+        .iter()
+        .zip(&longest)
+        .map(|(l, m)| (l / cpus.max(1) as f64).max(*m))
+        .fold(0.0, f64::max);
+    3.0 * wall + 600.0
+}
+
 /// Single-quotes a word for bash.
 pub fn sh_quote(s: &str) -> String {
     if !s.is_empty()
@@ -319,6 +358,41 @@ mod tests {
         assert_eq!(sh_quote("a'b"), r#"'a'\''b'"#);
     }
 
+    #[test]
+    fn the_array_is_capped_at_the_run_count() {
+        assert_eq!(shard_count(Some(300), 213).unwrap().0, 213);
+        assert!(shard_count(Some(300), 213)
+            .unwrap()
+            .1
+            .unwrap()
+            .contains("213"));
+        assert_eq!(shard_count(Some(50), 213).unwrap(), (50, None));
+        assert_eq!(shard_count(None, 213).unwrap(), (8, None));
+        assert_eq!(shard_count(None, 3).unwrap(), (3, None));
+        assert!(shard_count(Some(0), 3).is_err());
+        let j = SlurmJob {
+            array: shard_count(Some(300), 213).unwrap().0,
+            ..job(Path::new("/tmp/x"))
+        };
+        assert!(j.array_script().contains("--array=1-213\n"));
+    }
+
+    #[test]
+    fn the_time_limit_covers_the_longest_run_on_one_core() {
+        // One 1084 s miqp run and 20 one-second runs in one shard on 64 CPUs:
+        // at least 1084 s of wall time, however many CPUs.
+        let mut items = vec![("miqp".to_owned(), 1084.0)];
+        items.extend((0..20).map(|i| (format!("f{i}"), 1.0)));
+        let shard_of = vec![1; items.len()];
+        let t = default_time_s(&items, &shard_of, 1, 64);
+        assert_eq!(t, 3.0 * 1084.0 + 600.0);
+        assert_eq!(format_time(t), "01:05:00");
+        // Many equal runs: the load over the CPUs decides.
+        let items: Vec<_> = (0..100).map(|i| (format!("r{i}"), 10.0)).collect();
+        let shard_of = vec![1; 100];
+        assert_eq!(default_time_s(&items, &shard_of, 1, 4), 3.0 * 250.0 + 600.0);
+    }
+
     /// `sbatch --test-only` on the generated scripts, where a Slurm controller
     /// answers (`.ci/checks/slurm.sh` runs this with ECOSHIFT_REQUIRE_SLURM=1
     /// while its one-node cluster is up); otherwise skipped with a note.
@@ -336,7 +410,11 @@ mod tests {
             eprintln!("note: no Slurm controller (sbatch/scontrol ping); skipping sbatch --test-only (.ci/checks/slurm.sh covers it)");
             return;
         }
-        let dir = std::env::temp_dir().join(format!("ecoshift-slurm-test-{}", std::process::id()));
+        let tmp = tempfile::Builder::new()
+            .prefix("ecoshift-slurm-test-")
+            .tempdir()
+            .unwrap();
+        let dir = tmp.path().to_path_buf();
         let mut j = job(&dir);
         j.root = dir.clone();
         j.out = dir.clone();

@@ -14,11 +14,27 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ecoshift-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
+/// A fresh directory, removed when dropped; derefs to its path.
+fn scratch(name: &str) -> Dir {
+    Dir(tempfile::Builder::new()
+        .prefix(&format!("ecoshift-{name}-"))
+        .tempdir()
+        .expect("temp dir"))
+}
+
+struct Dir(tempfile::TempDir);
+
+impl std::ops::Deref for Dir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Dir {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
 }
 
 fn copy_dir(from: &Path, to: &Path) {

@@ -9,12 +9,10 @@ use std::path::PathBuf;
 /// Bad input: a file that cannot be read, parsed or validated.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
-    #[error("{path}: cannot read file: {source}")]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
+    /// The OS error is part of the message, not a `source()`: a chain printer
+    /// (`anyhow`'s `{:#}`) would otherwise print it twice.
+    #[error("{path}: cannot read file: {err}")]
+    Io { path: PathBuf, err: std::io::Error },
     /// A value at a known line (1-based) or field is malformed.
     #[error("{path}{}: {what}", location(.line, .field))]
     Invalid {
@@ -38,7 +36,7 @@ impl ModelError {
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         ModelError::Io {
             path: path.into(),
-            source,
+            err: source,
         }
     }
     pub fn at_line(path: impl Into<PathBuf>, line: usize, what: impl Into<String>) -> Self {
@@ -80,8 +78,68 @@ pub type Result<T> = std::result::Result<T, ModelError>;
 
 /// The 1-based line a TOML parse error points at, if it has a position.
 pub fn toml_error_line(text: &str, e: &toml::de::Error) -> Option<usize> {
-    e.span()
-        .map(|s| text[..s.start.min(text.len())].lines().count().max(1))
+    e.span().map(|s| {
+        let end = s.start.min(text.len());
+        // Line k starts after k - 1 newlines (`lines().count()` of the text
+        // before the span is one short when it ends with a newline).
+        text.as_bytes()[..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::toml_error_line;
+
+    #[derive(Debug, serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)]
+    struct T {
+        a: i64,
+        b: i64,
+    }
+
+    fn line_of(text: &str) -> Option<usize> {
+        let e = toml::from_str::<T>(text).unwrap_err();
+        toml_error_line(text, &e)
+    }
+
+    #[test]
+    fn unknown_field_error_points_at_its_own_line() {
+        // The unknown field `c` is on line 3.
+        assert_eq!(line_of("a = 1\nb = 2\nc = 3\n"), Some(3));
+        // On line 1.
+        assert_eq!(line_of("c = 3\na = 1\nb = 2\n"), Some(1));
+        // After a comment and a blank line: line 4.
+        assert_eq!(line_of("# x\na = 1\n\nzz = 1\nb = 2\n"), Some(4));
+    }
+
+    #[test]
+    fn a_missing_file_names_the_os_error_once() {
+        let e = super::read_to_string(std::path::Path::new("/nonexistent/ecoshift/v.toml"))
+            .unwrap_err();
+        let chain = format!("{:#}", anyhow_like(&e));
+        assert_eq!(chain.matches("os error 2").count(), 1, "{chain}");
+    }
+
+    /// What `anyhow`'s `{:#}` prints: the error and each `source()` after `: `.
+    fn anyhow_like(e: &dyn std::error::Error) -> String {
+        let mut s = e.to_string();
+        let mut cur = e.source();
+        while let Some(c) = cur {
+            s += &format!(": {c}");
+            cur = c.source();
+        }
+        s
+    }
+
+    #[test]
+    fn bad_value_error_points_at_its_line() {
+        assert_eq!(line_of("a = 1\nb = \"x\"\n"), Some(2));
+    }
 }
 
 /// Reads a whole file, naming it in the error.

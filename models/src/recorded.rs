@@ -180,7 +180,11 @@ mod tests {
 
     #[test]
     fn round_trips_and_rejects_bad_fields() {
-        let dir = std::env::temp_dir().join(format!("ecoshift-rec-{}", std::process::id()));
+        let tmp = tempfile::Builder::new()
+            .prefix("ecoshift-rec-")
+            .tempdir()
+            .unwrap();
+        let dir = tmp.path().join("rec");
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join("a.json");
         write(&p, &sample()).unwrap();

@@ -10,10 +10,21 @@ fn repo() -> PathBuf {
 }
 
 /// A scratch directory with the repository's data, so vehicle files can point at it.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ecoshift-bad-input-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// Removed when dropped; derefs to its path.
+fn scratch(name: &str) -> Dir {
+    Dir(tempfile::Builder::new()
+        .prefix(&format!("ecoshift-bad-input-{name}-"))
+        .tempdir()
+        .unwrap())
+}
+
+struct Dir(tempfile::TempDir);
+
+impl std::ops::Deref for Dir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
 }
 
 fn vehicle_text() -> String {
@@ -231,5 +242,17 @@ fn absurd_data_values_are_named_with_their_line() {
     assert!(
         e.contains("copy.csv:156") && e.contains("ocv_cell_v"),
         "{e}"
+    );
+}
+
+/// The line of an unknown field is the line it is on (it was one too high).
+#[test]
+fn vehicle_with_unknown_field_names_its_line() {
+    let t = vehicle_text().replace("mass_kg = 1948.0", "mass_kg = 1948.0\nmass_lb = 4295.0");
+    let line = 1 + t.lines().position(|l| l.starts_with("mass_lb")).unwrap();
+    let e = load_vehicle_text("unknown-field", &t);
+    assert!(
+        e.contains(&format!("v.toml:{line}:")) && e.contains("mass_lb"),
+        "expected line {line}: {e}"
     );
 }

@@ -7,12 +7,27 @@ use ecoshift_models::scenario::{EgoStart, Phase, Scenario, Signal, Trajectory};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
+/// A temporary directory, removed when dropped; derefs to its path.
+struct Dir(tempfile::TempDir);
+
+impl std::ops::Deref for Dir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+fn temp(tag: &str) -> Dir {
+    Dir(tempfile::Builder::new()
+        .prefix(&format!("ecoshift-scenario-{tag}-"))
+        .tempdir()
+        .unwrap())
+}
+
 /// A fresh directory holding a copy of a committed paper-sumo run.
-fn copy_of_run(tag: &str) -> PathBuf {
+fn copy_of_run(tag: &str) -> Dir {
     let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/paper-sumo/run-01");
-    let dir = std::env::temp_dir().join(format!("ecoshift-scenario-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp(tag);
     for f in ["manifest.toml", "fcd.xml.gz", "tls.xml.gz"] {
         std::fs::copy(src.join(f), dir.join(f)).unwrap();
     }
@@ -291,8 +306,7 @@ fn infinite_manifest_numbers_are_named() {
         assert!(e.contains("manifest.toml") && e.contains(field), "{e}");
     }
     let m = repo_manifest("scenarios/cycles/udds/manifest.toml");
-    let dir = std::env::temp_dir().join(format!("ecoshift-gap-inf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp("gap-inf");
     let gap_line = m
         .lines()
         .find(|l| l.starts_with("ego_start_gap_m"))

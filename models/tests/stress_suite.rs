@@ -59,7 +59,11 @@ fn every_case_is_committed_short_and_valid() {
 
 #[test]
 fn the_generator_reproduces_the_committed_files() {
-    let out = std::env::temp_dir().join(format!("ecoshift-stress-gen-{}", std::process::id()));
+    let tmp = tempfile::Builder::new()
+        .prefix("ecoshift-stress-gen-")
+        .tempdir()
+        .unwrap();
+    let out = tmp.path().join("stress");
     let gen = root().join("generate/stress.py");
     let status = std::process::Command::new("python3")
         .arg(&gen)

@@ -194,7 +194,11 @@ fn exported(scen: &str, vname: &str, t: f64, gap_m: f64) -> Instance {
         ours: Some(our_result(&sol.outcome)),
         problem: mp.problem,
     };
-    let dir = std::env::temp_dir().join(format!("ecoshift-highs-{}", std::process::id()));
+    let tmp = tempfile::Builder::new()
+        .prefix("ecoshift-highs-")
+        .tempdir()
+        .unwrap();
+    let dir = tmp.path().join("export");
     let stem = format!("{}-{vname}-{t}", scen.replace('/', "-"));
     let files = export_files(&dir, &stem, &inst).unwrap();
     let back = read_instance(

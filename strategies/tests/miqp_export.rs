@@ -42,7 +42,11 @@ fn small_instance() -> (Instance, Vehicle) {
 #[test]
 fn json_round_trip_and_text_formats() {
     let (inst, _) = small_instance();
-    let dir = std::env::temp_dir().join(format!("ecoshift-export-{}", std::process::id()));
+    let tmp = tempfile::Builder::new()
+        .prefix("ecoshift-export-")
+        .tempdir()
+        .unwrap();
+    let dir = tmp.path().join("export");
     let files = export_files(&dir, "udds-30", &inst).unwrap();
     let back = read_instance(&files[2]).unwrap();
     assert_eq!(back, inst);
@@ -78,8 +82,11 @@ fn json_round_trip_and_text_formats() {
 
 #[test]
 fn bad_instance_file_names_the_place() {
-    let dir = std::env::temp_dir().join(format!("ecoshift-badinst-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::Builder::new()
+        .prefix("ecoshift-badinst-")
+        .tempdir()
+        .unwrap();
+    let dir = tmp.path().to_path_buf();
     let p = dir.join("bad.json");
     std::fs::write(&p, "{\n \"format_version\": 1,\n \"meta\": 3 }").unwrap();
     let e = read_instance(&p).unwrap_err();

@@ -32,7 +32,7 @@ pub fn setup(work: &Path) -> anyhow::Result<()> {
         shard: None,
     };
     crate::runner::run_experiment(&exp, &p, &opts)?;
-    crate::report::write_report(&p, EXP)?;
+    crate::report::write_report(&p, EXP, false)?;
     std::fs::copy(report_md(work), work.join("oracle-report.md"))?;
     Ok(())
 }
@@ -68,9 +68,9 @@ pub fn files(work: &Path) -> Vec<PathBuf> {
 }
 
 pub fn check(work: &Path) -> Outcome {
-    match crate::report::write_report(&paths(work), EXP) {
+    match crate::report::write_report(&paths(work), EXP, false) {
         Err(e) => Outcome::Rejected(format!("{e:#}")),
-        Ok(()) => {
+        Ok(_) => {
             let got = std::fs::read_to_string(report_md(work)).unwrap_or_default();
             let want = std::fs::read_to_string(work.join("oracle-report.md")).unwrap_or_default();
             if got == want {

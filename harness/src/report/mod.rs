@@ -97,12 +97,165 @@ impl ReportData {
     }
 }
 
-pub fn write_report(paths: &Paths, exp: &str) -> Result<()> {
-    let data = ReportData::load(paths, exp)?;
+/// How many of an experiment's runs a report covers.
+#[derive(Debug, Clone)]
+pub struct Coverage {
+    /// The experiment's runs (its expanded run keys).
+    pub expected: usize,
+    /// Those without a completed `runs/<key>/summary.json`, sorted.
+    pub missing: Vec<String>,
+}
+
+/// How many missing runs a message or report names one by one.
+const MISSING_LISTED: usize = 20;
+
+/// `  key` lines for up to [`MISSING_LISTED`] keys, then `  ... and N more`.
+fn list_keys(keys: &[String], indent: &str) -> String {
+    let mut s = String::new();
+    for k in keys.iter().take(MISSING_LISTED) {
+        let _ = writeln!(s, "{indent}{k}");
+    }
+    if keys.len() > MISSING_LISTED {
+        let _ = writeln!(s, "{indent}... and {} more", keys.len() - MISSING_LISTED);
+    }
+    s
+}
+
+/// The run keys a report of `exp` must cover, or an error when there is no such
+/// experiment or no results folder for it. Nothing is written.
+///
+/// The keys are those the last bench recorded ([`crate::runner::EXPECTED_RUNS`]:
+/// `runner::expand` + `RunSpec::key` of the experiment it ran); results benched
+/// before that record expand the `experiment.toml` recorded beside them, else
+/// `experiments/<exp>.toml`.
+pub fn expected_runs(paths: &Paths, exp: &str) -> Result<Vec<String>> {
+    let file = paths.experiment(exp);
+    let dir = paths.results(exp);
+    let recorded = dir.join("experiment.toml");
+    if !file.is_file() && !recorded.is_file() {
+        let experiments = paths.root.join("experiments");
+        let known = crate::experiment::available(&experiments);
+        let benched: Vec<String> = std::fs::read_dir(paths.results_root())
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter(|e| e.path().join("experiment.toml").is_file())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !known.contains(n))
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let mut msg = format!(
+            "no experiment `{exp}`: {} does not exist (nor results benched from it, {})",
+            file.display(),
+            recorded.display()
+        );
+        if known.is_empty() {
+            let _ = write!(msg, "; {} holds no experiments", experiments.display());
+        } else {
+            let _ = write!(msg, "; experiments: {}", known.join(", "));
+        }
+        if !benched.is_empty() {
+            let _ = write!(
+                msg,
+                "; results of other experiments in {}: {}",
+                paths.results_root().display(),
+                benched.join(", ")
+            );
+        }
+        anyhow::bail!("{msg}");
+    }
+    if !dir.is_dir() {
+        // A broken experiment file (a name that is not its file's) says so first.
+        if file.is_file() {
+            crate::experiment::Experiment::load(&file)?;
+        }
+        anyhow::bail!(
+            "{}: no results for experiment `{exp}` (the folder does not exist); `ecoshift bench {exp}` runs it",
+            dir.display()
+        );
+    }
+    if let Some(keys) = crate::runner::read_expected_runs(paths, exp)? {
+        return Ok(keys);
+    }
+    let e = if recorded.is_file() {
+        let text = std::fs::read_to_string(&recorded)
+            .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", recorded.display()))?;
+        toml::from_str::<crate::experiment::Experiment>(&text)
+            .map_err(|e| anyhow::anyhow!("{}: {}", recorded.display(), e.message()))?
+    } else {
+        crate::experiment::Experiment::load(&file)?
+    };
+    let specs = crate::runner::expand(&e, paths).map_err(|err| {
+        anyhow::anyhow!(
+            "{err:#}: {} has no {} (benched before it was recorded) and the experiment's runs cannot be listed here; `ecoshift bench {exp} --gather` in the repository records them",
+            dir.display(),
+            crate::runner::EXPECTED_RUNS
+        )
+    })?;
+    let mut keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
+    keys.sort();
+    keys.dedup();
+    Ok(keys)
+}
+
+/// Writes `reports/<exp>/report.md` and its figures from `results/<exp>/`.
+///
+/// Fails, writing nothing, when the experiment does not exist, has no results
+/// folder or no completed run, or (unless `allow_partial`) when any of its runs
+/// lacks results (a run whose `summary.json` is gone is missing too); the error
+/// names the missing runs. With `allow_partial` the report says at its top which
+/// runs it lacks. Runs under `runs/` that are not runs of the experiment (left by
+/// older settings) are left out. Figures in `figures/` that this report does not
+/// show (left by an earlier report, or half drawn) are removed.
+pub fn write_report(paths: &Paths, exp: &str, allow_partial: bool) -> Result<Coverage> {
+    let expected = expected_runs(paths, exp)?;
+    let mut data = ReportData::load(paths, exp)?;
+    let want: std::collections::BTreeSet<&str> = expected.iter().map(String::as_str).collect();
+    data.rows.retain(|r| want.contains(r.key.as_str()));
+    let done: std::collections::BTreeSet<&str> = data.rows.iter().map(|r| r.key.as_str()).collect();
+    let coverage = Coverage {
+        expected: expected.len(),
+        missing: expected
+            .iter()
+            .filter(|k| !done.contains(k.as_str()))
+            .cloned()
+            .collect(),
+    };
+    let results = paths.results(exp);
+    if data.rows.is_empty() {
+        anyhow::bail!(
+            "{}: no completed runs of experiment `{exp}` (0 of {} have runs/<key>/summary.json); nothing to report; `ecoshift bench {exp}` runs them",
+            results.display(),
+            coverage.expected
+        );
+    }
+    if !coverage.missing.is_empty() && !allow_partial {
+        anyhow::bail!(
+            "{}: {} of {} runs of experiment `{exp}` have no results (no runs/<key>/summary.json):\n{}`ecoshift bench {exp}` runs them (resuming the rest), or report what there is with --allow-partial",
+            results.display(),
+            coverage.missing.len(),
+            coverage.expected,
+            list_keys(&coverage.missing, "  ")
+        );
+    }
     let out = paths.reports(exp);
-    std::fs::create_dir_all(out.join("figures"))?;
+    let fig_dir = out.join("figures");
+    std::fs::create_dir_all(&fig_dir)?;
     let mut md = String::new();
     writeln!(md, "# ecoshift report: `{exp}`\n")?;
+    if !coverage.missing.is_empty() {
+        writeln!(
+            md,
+            "> **Partial results** (`--allow-partial`): {} of the experiment's {} runs have no results in `results/{exp}/` and are missing from every table and figure below; `ecoshift bench {exp}` runs them. Missing runs:\n>",
+            coverage.missing.len(),
+            coverage.expected
+        )?;
+        for line in list_keys(&coverage.missing, "").lines() {
+            writeln!(md, "> - `{line}`")?;
+        }
+        md.push('\n');
+    }
     if let Some(p) = &data.provenance {
         writeln!(
             md,
@@ -116,9 +269,9 @@ pub fn write_report(paths: &Paths, exp: &str) -> Result<()> {
         )?;
     }
     // Sweep studies lead with their own section; the generic tables follow.
-    if let Some(s) = sensitivity::section(&data, &out.join("figures"))? {
+    if let Some(s) = sensitivity::section(&data, &fig_dir)? {
         md.push_str(&s);
-        if let Some(h) = sensitivity_hist::section(paths, &data, &out.join("figures"))? {
+        if let Some(h) = sensitivity_hist::section(paths, &data, &fig_dir)? {
             md.push_str(&h);
         }
     }
@@ -139,6 +292,22 @@ pub fn write_report(paths: &Paths, exp: &str) -> Result<()> {
         md.push_str(&v);
     }
     md.push_str(&tables::failures(&data));
-    md.push_str(&figures::write_all(paths, &data, &out.join("figures"))?);
-    crate::table::write_atomic(&out.join("report.md"), md.as_bytes())
+    md.push_str(&figures::write_all(paths, &data, &fig_dir)?);
+    remove_unlinked_figures(&fig_dir, &md)?;
+    crate::table::write_atomic(&out.join("report.md"), md.as_bytes())?;
+    Ok(coverage)
+}
+
+/// Removes the files in `dir` that `md` does not link as `(figures/<file>)`: every
+/// figure drawn for this report is linked, so what is left is stale (a figure an
+/// earlier report drew and this one did not) or half drawn (a PNG whose SVG failed).
+fn remove_unlinked_figures(dir: &std::path::Path, md: &str) -> Result<()> {
+    for e in std::fs::read_dir(dir)?.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if e.path().is_file() && !md.contains(&format!("(figures/{name})")) {
+            std::fs::remove_file(e.path())
+                .map_err(|err| anyhow::anyhow!("removing stale {}: {err}", e.path().display()))?;
+        }
+    }
+    Ok(())
 }

@@ -3,7 +3,9 @@
 
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
-use crate::metrics::{percentile, GapStats};
+use crate::metrics::{
+    format_duration, over_budget, over_budget_rule, percentile, GapStats, OVER_BUDGET_TOLERANCE_S,
+};
 use crate::runner::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::BTreeMap;
@@ -118,7 +120,15 @@ pub fn shifted_geomean(xs: &[f64], s: f64) -> f64 {
 }
 
 pub fn solve_time(data: &ReportData) -> String {
-    let mut md = String::from("## Solve time\n\nWall time of `Strategy::plan` only (problem building is timed separately), one core per run. Shifted geometric mean with a 10 ms shift. Budget: 1 s per cycle.\n\nCertified gap: the plan's relative gap to its proven bound, (objective − bound) / max(|objective|, 1), for branch-and-bound strategies (p50 / p90 / max over cycles).\n\n| strategy | vehicle | cycles | mean ms | p50 | p95 | p99 | max | sgm10 | build mean ms | over budget | certified gap p50 / p90 / max | statuses |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n");
+    // The loop's budget (the default loop's for results recorded without it).
+    let budget_s = data
+        .loop_settings
+        .as_ref()
+        .map_or(crate::sim::LoopSettings::default().budget_s, |l| l.budget_s);
+    let rule = over_budget_rule(budget_s);
+    let budget = format_duration(budget_s);
+    let tol = format_duration(OVER_BUDGET_TOLERANCE_S);
+    let mut md = format!("## Solve time\n\nWall time of `Strategy::plan` only (problem building is timed separately), one core per run. Shifted geometric mean with a 10 ms shift. Budget: {budget} per cycle. *Over budget*: cycles whose build + solve time exceeds the budget by more than {tol} ({rule}); a strategy stopped at its time limit ends one node or iteration after it, which the tolerance allows.\n\nCertified gap: the plan's relative gap to its proven bound, (objective − bound) / max(|objective|, 1), for branch-and-bound strategies (p50 / p90 / max over cycles).\n\n| strategy | vehicle | cycles | mean ms | p50 | p95 | p99 | max | sgm10 | build mean ms | over budget ({rule}) | certified gap p50 / p90 / max | statuses |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n");
     let Some(c) = &data.cycles else { return md };
     // Older results have no gap column; their gaps read as absent.
     let gaps = f64_col(c, "mip_gap").unwrap_or_default();
@@ -146,6 +156,7 @@ pub fn solve_time(data: &ReportData) -> String {
         }
     }
     for ((s, v), (mut t, b, st, gp)) in g {
+        let solve_build: Vec<(f64, f64)> = t.iter().copied().zip(b.iter().copied()).collect();
         t.sort_by(f64::total_cmp);
         let gap = GapStats::of(gp).map_or("-".to_owned(), |g| {
             format!(
@@ -155,7 +166,11 @@ pub fn solve_time(data: &ReportData) -> String {
                 100.0 * g.max
             )
         });
-        let over = t.iter().zip(&b).filter(|(x, y)| *x + *y > 1000.0).count();
+        // Sorted solve times no longer line up with build times: count from the pairs.
+        let over = solve_build
+            .iter()
+            .filter(|(x, y)| over_budget((x + y) / 1e3, budget_s))
+            .count();
         let stat = st
             .iter()
             .map(|(k, n)| format!("{k} {n}"))
@@ -276,6 +291,29 @@ mod tests {
         // Results without the column still report.
         d.cycles = Some(d.cycles.take().unwrap().drop("mip_gap").unwrap());
         assert!(solve_time(&d).contains("| miqp "));
+    }
+
+    #[test]
+    fn solve_time_counts_over_budget_past_the_stated_tolerance() {
+        let mut d = data(vec![row("miqp", "s/r", THREE_SPEED, 1000.0, 190.0)]);
+        let m = "s/r__miqp__three-speed";
+        // Stopped at the 1 s limit 7 ms and 18 ms late (within the tolerance), once
+        // 45 ms late, once early; the largest solve has the smallest build.
+        d.cycles = Some(
+            df!(
+                "key" => [m, m, m, m],
+                "solve_s" => [1.007, 1.016, 0.300, 1.045],
+                "build_s" => [0.0, 0.002, 0.004, 0.0],
+                "status" => ["time-limit", "time-limit", "optimal", "time-limit"],
+            )
+            .unwrap(),
+        );
+        let md = solve_time(&d);
+        assert!(md.contains("| over budget (> 1 s + 20 ms) |"), "{md}");
+        assert!(md.contains("by more than 20 ms"), "{md}");
+        let line = md.lines().find(|l| l.starts_with("| miqp ")).unwrap();
+        let cols: Vec<&str> = line.split('|').map(str::trim).collect();
+        assert_eq!(cols[11], "1", "{line}");
     }
 
     #[test]

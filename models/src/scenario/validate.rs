@@ -14,7 +14,7 @@
 //! `scenarios validate` fails on errors only, and prints each finding as a
 //! sentence naming the file, the vehicle and the time ([`Finding::sentence`]).
 
-use super::manifest::load_scenario;
+use super::manifest::{load_scenario, read_manifest, ScenarioKind};
 use super::{Phase, Scenario, Signal, Trajectory};
 use crate::error::Result;
 use serde::Serialize;
@@ -40,6 +40,10 @@ pub enum Check {
     NoRedCrossing,
     EgoBehindLead,
     SignalOnRoad,
+    /// A recorded run (`ego` names a recorded vehicle, `road_length_m` is given)
+    /// must last until the lead reaches the road's end: a trace cut short ends the
+    /// run early, with the ego never reaching the end.
+    TraceReachesRoadEnd,
 }
 
 /// Whether a finding makes the scenario unusable.
@@ -57,7 +61,8 @@ impl Check {
             Check::MonotoneTime
             | Check::SpeedNonNegative
             | Check::PositionIntegratesSpeed
-            | Check::EgoBehindLead => Severity::Error,
+            | Check::EgoBehindLead
+            | Check::TraceReachesRoadEnd => Severity::Error,
             // Real traffic has green waves, red-light runners and signals past the
             // end of a recording: the closed loop handles all of them.
             Check::LeadStopsAtRed | Check::NoRedCrossing | Check::SignalOnRoad => Severity::Warning,
@@ -184,7 +189,50 @@ pub fn validate(sc: &Scenario) -> Vec<Finding> {
 /// only when it cannot be loaded (bad input).
 pub fn validate_path(manifest: &Path) -> Result<(Summary, Vec<Finding>)> {
     let sc = load_scenario(manifest)?;
-    Ok((summarize(&sc), validate(&sc)))
+    let m = read_manifest(manifest)?;
+    let mut findings = validate(&sc);
+    if m.kind == ScenarioKind::Sumo && m.ego.is_some() {
+        if let Some(len) = m.road_length_m {
+            findings.extend(road_end(&sc, len));
+        }
+    }
+    Ok((summarize(&sc), findings))
+}
+
+/// How far short of the road's end [m] a recorded lead's last sample may be,
+/// beyond the distance it drives in its last step: SUMO removes a vehicle once its
+/// front passes the end, so the last sample lies within one step of it (found
+/// 0.3..2.2 m short in the committed suites); a vehicle length of margin.
+pub const ROAD_END_SLACK_M: f64 = 5.0;
+
+/// [`Check::TraceReachesRoadEnd`] for a recorded run on a road of `road_length_m`:
+/// the lead's front must leave the road in its last recorded step. A recording cut
+/// at 59.9 s on an 1800 m road ends with the lead mid-road, and the closed loop
+/// would end there too (a run that never reaches the end of the road).
+pub fn road_end(sc: &Scenario, road_length_m: f64) -> Option<Finding> {
+    let tr = &sc.lead;
+    let n = tr.t.len();
+    if n == 0 {
+        return None;
+    }
+    let front = tr.pos[n - 1] + sc.lead_length_m;
+    let last_step = if n > 1 {
+        tr.t[n - 1] - tr.t[n - 2]
+    } else {
+        0.0
+    };
+    let reach = tr.speed[n - 1].max(0.0) * last_step + ROAD_END_SLACK_M;
+    let short = road_length_m - front;
+    (!(short <= reach)).then(|| Finding {
+        check: Check::TraceReachesRoadEnd,
+        vehicle: Some(sc.lead_id.clone()),
+        time_s: Some(tr.t[n - 1]),
+        what: format!(
+            "the recording ends with the lead at {front:.2} m, {short:.2} m before the \
+             road's end (road_length_m = {road_length_m}): the trace is cut short and the \
+             ego would never reach the end of the road"
+        ),
+    })
 }
 
 fn check_trajectory(id: &str, tr: &Trajectory, out: &mut Vec<Finding>) {
