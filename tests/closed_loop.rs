@@ -1,11 +1,7 @@
 //! Every strategy, through the real closed loop, on real drive cycles.
 
-use ecoshift::experiment::StrategySpec;
 use ecoshift::registry::{PredictorKind, StrategyKind};
-use ecoshift::runner::{execute, Cache, Paths, RunSpec};
 use ecoshift::sim::LoopSettings;
-use ecoshift_models::scenario::manifest;
-use ecoshift_tests::repo;
 
 fn run(kind: StrategyKind, scenario: &str, vehicle: &str) -> ecoshift::runner::RunOutput {
     run_for(kind, scenario, vehicle, None)
@@ -17,29 +13,18 @@ fn run_for(
     vehicle: &str,
     max_cycles: Option<usize>,
 ) -> ecoshift::runner::RunOutput {
-    let paths = Paths::new(repo());
-    let found = manifest::resolve(&paths.scenarios(), scenario).unwrap();
-    let spec = RunSpec {
-        scenario: found[0].0.clone(),
-        scenario_path: found[0].1.clone(),
-        vehicle: vehicle.into(),
-        strategy: StrategySpec {
-            kind,
-            preset: "test".into(),
-            vehicles: None,
-            suites: None,
-            predictor: None,
-            settings: ecoshift_tests::test_settings(kind),
-        },
-        predictor: PredictorKind::ConstantSpeed,
-        seed: 0,
-        loop_settings: LoopSettings {
-            max_cycles,
-            ..LoopSettings::default()
-        },
-        variant: None,
+    let ls = LoopSettings {
+        max_cycles,
+        ..LoopSettings::default()
     };
-    execute(&spec, "test", &paths, &Cache::default())
+    ecoshift_tests::run_one(
+        kind,
+        ecoshift_tests::test_settings(kind),
+        scenario,
+        vehicle,
+        PredictorKind::ConstantSpeed,
+        ls,
+    )
 }
 
 #[test]

@@ -5,9 +5,8 @@
 
 use ecoshift::experiment::StrategySpec;
 use ecoshift::registry::{PredictorKind, StrategyKind};
-use ecoshift::runner::{execute, run_dir, write_run, Cache, Paths, RunOutput, RunSpec};
+use ecoshift::runner::{run_dir, write_run, Paths, RunOutput};
 use ecoshift::sim::LoopSettings;
-use ecoshift_models::scenario::manifest;
 use ecoshift_models::strategy::SolveStatus;
 use ecoshift_tests::repo;
 
@@ -28,30 +27,19 @@ fn controller(mode: &str) -> toml::Table {
 }
 
 fn run_with(settings: toml::Table, budget_s: f64) -> RunOutput {
-    let paths = Paths::new(repo());
-    let found = manifest::resolve(&paths.scenarios(), "paper-sumo/run-01").unwrap();
-    let spec = RunSpec {
-        scenario: found[0].0.clone(),
-        scenario_path: found[0].1.clone(),
-        vehicle: "single-speed".into(),
-        strategy: StrategySpec {
-            kind: StrategyKind::External,
-            preset: "test".into(),
-            vehicles: None,
-            suites: None,
-            predictor: None,
-            settings,
-        },
-        predictor: PredictorKind::ConstantSpeed,
-        seed: 0,
-        loop_settings: LoopSettings {
-            max_cycles: Some(CYCLES),
-            budget_s,
-            ..LoopSettings::default()
-        },
-        variant: None,
+    let ls = LoopSettings {
+        max_cycles: Some(CYCLES),
+        budget_s,
+        ..LoopSettings::default()
     };
-    execute(&spec, "test", &paths, &Cache::default())
+    ecoshift_tests::run_one(
+        StrategyKind::External,
+        settings,
+        "paper-sumo/run-01",
+        "single-speed",
+        PredictorKind::ConstantSpeed,
+        ls,
+    )
 }
 
 fn run(mode: &str) -> RunOutput {

@@ -6,34 +6,21 @@
 //! `--ignored`. Its transcript is validated against `docs/protocol.schema.json`
 //! by `python/tools/validate_transcript.py` (needs jsonschema).
 
-use ecoshift::experiment::StrategySpec;
 use ecoshift::registry::{PredictorKind, StrategyKind};
-use ecoshift::runner::{execute, run_dir, write_run, Cache, Paths, RunOutput, RunSpec};
+use ecoshift::runner::{run_dir, write_run, Paths, RunOutput};
 use ecoshift::sim::LoopSettings;
-use ecoshift_models::scenario::manifest;
 use ecoshift_tests::repo;
 
 fn run(kind: StrategyKind, settings: toml::Table) -> RunOutput {
-    let paths = Paths::new(repo());
-    let found = manifest::resolve(&paths.scenarios(), "paper-sumo/run-01").unwrap();
-    let spec = RunSpec {
-        scenario: found[0].0.clone(),
-        scenario_path: found[0].1.clone(),
-        vehicle: "single-speed".into(),
-        strategy: StrategySpec {
-            kind,
-            preset: "test".into(),
-            vehicles: None,
-            suites: None,
-            predictor: None,
-            settings,
-        },
-        predictor: PredictorKind::UkfPw,
-        seed: 0,
-        loop_settings: LoopSettings::default(),
-        variant: None,
-    };
-    execute(&spec, "test", &paths, &Cache::default())
+    let ls = LoopSettings::default();
+    ecoshift_tests::run_one(
+        kind,
+        settings,
+        "paper-sumo/run-01",
+        "single-speed",
+        PredictorKind::UkfPw,
+        ls,
+    )
 }
 
 #[test]

@@ -88,3 +88,37 @@ macro_rules! every_strategy {
         }
     };
 }
+
+/// One run as `bench` would make it (experiment `test`, preset `test`, seed 0),
+/// executed in process: `scenario` is a `suite/run` id.
+pub fn run_one(
+    kind: ecoshift::registry::StrategyKind,
+    settings: toml::Table,
+    scenario: &str,
+    vehicle: &str,
+    predictor: ecoshift::registry::PredictorKind,
+    loop_settings: ecoshift::sim::LoopSettings,
+) -> ecoshift::runner::RunOutput {
+    use ecoshift::runner::{execute, Cache, Paths, RunSpec};
+    let paths = Paths::new(repo());
+    let found = ecoshift_models::scenario::manifest::resolve(&paths.scenarios(), scenario)
+        .unwrap_or_else(|e| panic!("{scenario}: {e:#}"));
+    let spec = RunSpec {
+        scenario: found[0].0.clone(),
+        scenario_path: found[0].1.clone(),
+        vehicle: vehicle.into(),
+        strategy: ecoshift::experiment::StrategySpec {
+            kind,
+            preset: "test".into(),
+            vehicles: None,
+            suites: None,
+            predictor: None,
+            settings,
+        },
+        predictor,
+        seed: 0,
+        loop_settings,
+        variant: None,
+    };
+    execute(&spec, "test", &paths, &Cache::default())
+}

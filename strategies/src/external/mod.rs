@@ -239,34 +239,19 @@ impl Strategy for External {
         let reply = self.exchange(&msg, timeout, &format!("cycle {cycle}"));
         let took = t0.elapsed().as_secs_f64();
         match reply {
-            Ok(FromController::Plan {
-                cycle: answered,
-                dt_s,
-                accel_m_s2,
-                gear,
-                friction_brake_n,
-                status,
-                stats,
-            }) if answered == cycle => {
+            Ok(FromController::Plan(wire)) if wire.cycle == cycle => {
                 if took > input.time_limit_s {
                     let mut p = fallback();
                     p.stats.extra.insert("late_reply_s".into(), took);
                     return p;
                 }
-                protocol::to_plan(
-                    dt_s,
-                    accel_m_s2,
-                    gear,
-                    friction_brake_n,
-                    status,
-                    stats,
-                    input.ego.gear,
-                )
+                wire.into_plan(input.ego.gear)
             }
-            Ok(FromController::Plan {
-                cycle: answered, ..
-            }) => {
-                self.set_fault(format!("cycle {cycle}: the plan answers cycle {answered}"));
+            Ok(FromController::Plan(wire)) => {
+                self.set_fault(format!(
+                    "cycle {cycle}: the plan answers cycle {}",
+                    wire.cycle
+                ));
                 fallback()
             }
             Ok(other) => {

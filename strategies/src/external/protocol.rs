@@ -73,21 +73,26 @@ pub enum FromController {
         #[serde(default)]
         version: String,
     },
-    Plan {
-        cycle: usize,
-        dt_s: f64,
-        accel_m_s2: Vec<f64>,
-        #[serde(default)]
-        gear: Option<Vec<usize>>,
-        #[serde(default)]
-        friction_brake_n: Option<Vec<f64>>,
-        status: SolveStatus,
-        #[serde(default)]
-        stats: WireStats,
-    },
+    Plan(WirePlan),
     Error {
         message: String,
     },
+}
+
+/// A `plan` reply.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WirePlan {
+    pub cycle: usize,
+    pub dt_s: f64,
+    pub accel_m_s2: Vec<f64>,
+    #[serde(default)]
+    pub gear: Option<Vec<usize>>,
+    #[serde(default)]
+    pub friction_brake_n: Option<Vec<f64>>,
+    pub status: SolveStatus,
+    #[serde(default)]
+    pub stats: WireStats,
 }
 
 /// The solver counters a controller may report (all optional).
@@ -103,34 +108,29 @@ pub struct WireStats {
     pub extra: BTreeMap<String, f64>,
 }
 
-/// A `plan` reply as the harness's [`Plan`]: omitted gears hold `engaged_gear`,
-/// omitted brake forces are zero. Whether the result is usable (lengths,
-/// finiteness, gear range) is the harness's plan check, as for every strategy.
-pub fn to_plan(
-    dt_s: f64,
-    accel_m_s2: Vec<f64>,
-    gear: Option<Vec<usize>>,
-    friction_brake_n: Option<Vec<f64>>,
-    status: SolveStatus,
-    stats: WireStats,
-    engaged_gear: usize,
-) -> Plan {
-    let n = accel_m_s2.len();
-    Plan {
-        dt_s,
-        gear: gear.unwrap_or_else(|| vec![engaged_gear; n]),
-        friction_brake_n: friction_brake_n.unwrap_or_else(|| vec![0.0; n]),
-        accel_m_s2,
-        status,
-        stats: SolveStats {
-            objective: stats.objective,
-            nodes: stats.nodes.unwrap_or(0),
-            relaxations: stats.relaxations.unwrap_or(0),
-            iterations: stats.iterations.unwrap_or(0),
-            mip_gap: stats.mip_gap,
-            extra: stats.extra,
-            ..SolveStats::default()
-        },
+impl WirePlan {
+    /// The harness's [`Plan`]: omitted gears hold `engaged_gear`, omitted brake
+    /// forces are zero. Whether the result is usable (lengths, finiteness, gear
+    /// range) is the harness's plan check, as for every strategy.
+    pub fn into_plan(self, engaged_gear: usize) -> Plan {
+        let n = self.accel_m_s2.len();
+        let stats = self.stats;
+        Plan {
+            dt_s: self.dt_s,
+            gear: self.gear.unwrap_or_else(|| vec![engaged_gear; n]),
+            friction_brake_n: self.friction_brake_n.unwrap_or_else(|| vec![0.0; n]),
+            accel_m_s2: self.accel_m_s2,
+            status: self.status,
+            stats: SolveStats {
+                objective: stats.objective,
+                nodes: stats.nodes.unwrap_or(0),
+                relaxations: stats.relaxations.unwrap_or(0),
+                iterations: stats.iterations.unwrap_or(0),
+                mip_gap: stats.mip_gap,
+                extra: stats.extra,
+                ..SolveStats::default()
+            },
+        }
     }
 }
 
@@ -141,20 +141,11 @@ mod tests {
     #[test]
     fn a_minimal_plan_parses_and_fills_gears_and_brakes() {
         let line = r#"{"type":"plan","cycle":3,"dt_s":0.5,"accel_m_s2":[0.1,0.2],"status":"rule"}"#;
-        let FromController::Plan {
-            cycle,
-            dt_s,
-            accel_m_s2,
-            gear,
-            friction_brake_n,
-            status,
-            stats,
-        } = serde_json::from_str(line).unwrap()
-        else {
+        let FromController::Plan(wire) = serde_json::from_str(line).unwrap() else {
             panic!("not a plan")
         };
-        assert_eq!(cycle, 3);
-        let p = to_plan(dt_s, accel_m_s2, gear, friction_brake_n, status, stats, 2);
+        assert_eq!(wire.cycle, 3);
+        let p = wire.into_plan(2);
         assert_eq!(p.gear, vec![2, 2]);
         assert_eq!(p.friction_brake_n, vec![0.0, 0.0]);
         assert_eq!(p.status, SolveStatus::Rule);
