@@ -1,10 +1,13 @@
 //! The paper's single-speed NMPC written in Python (CasADi + IPOPT,
 //! `python/examples/casadi_nmpc.py`) through strategy `external`, against the
 //! in-process `nmpc` on the same model and cost: paper-sumo/run-01, single-speed,
-//! the paper's predictor. Needs casadi and numpy, so it is `#[ignore]`d in the
-//! README's `cargo test`; `.ci/checks/python.sh` installs them and runs it with
-//! `--ignored`. Its transcript is validated against `docs/protocol.schema.json`
+//! the paper's predictor. Needs casadi and numpy, so it is built only with the
+//! tests crate's opt-in feature `python-controllers` (like HiGHS's `highs`);
+//! `.ci/checks/python.sh` installs them and runs it with that feature. Its
+//! transcript is validated against `docs/protocol.schema.json`
 //! by `python/tools/validate_transcript.py` (needs jsonschema).
+
+#![cfg(feature = "python-controllers")]
 
 use ecoshift::registry::{PredictorKind, StrategyKind};
 use ecoshift::runner::{run_dir, write_run, Paths, RunOutput};
@@ -24,7 +27,6 @@ fn run(kind: StrategyKind, settings: toml::Table) -> RunOutput {
 }
 
 #[test]
-#[ignore = "needs casadi and numpy (pip install './python[examples]'); run by .ci/checks/python.sh"]
 fn the_python_casadi_nmpc_matches_the_in_process_nmpc_within_half_a_percent() {
     let text = std::fs::read_to_string(repo().join("python/examples/casadi_nmpc.toml")).unwrap();
     let mut settings: toml::Table = text.parse().unwrap();

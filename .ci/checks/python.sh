@@ -9,4 +9,4 @@ cd "$(dirname "$0")/../.."
 python3 -m pip install --quiet casadi==3.8.2 numpy jsonschema==4.26.0
 python3 -m pip install --quiet ./python
 ECOSHIFT_REQUIRE_CASADI=1 python3 -m unittest discover -s python/tests -v 2>&1 | tail -5
-cargo test --release -p ecoshift-tests --test external_python -- --ignored --nocapture
+cargo test --release -p ecoshift-tests --features python-controllers --test external_python -- --nocapture
