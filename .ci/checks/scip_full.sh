@@ -16,7 +16,7 @@ cargo build --release -p ecoshift-strategies --example miqp_probe
 mkdir -p "$dir/mps"
 bin="${CARGO_TARGET_DIR:-target}/release"
 for id in "${IDS[@]}"; do
-  "$bin/ecoshift" instances export --id "$id" --vehicle single-speed --settings "$dir/paper.toml" --out "$dir/mps"
+  "$bin/ecoshift" instances export --id "$id" --vehicle single-speed --settings "$dir/paper.toml" --into "$dir/mps"
 done
 list=$(IFS=,; echo "${IDS[*]}")
 PROBE_CSV="$dir/ours.csv" "$bin/examples/miqp_probe" single-speed 60 "$list" paper

@@ -4,7 +4,7 @@ use crate::experiment::Experiment;
 use crate::registry::{PredictorKind, StrategyKind};
 use crate::runner::{execute, run_experiment, write_run, BenchOptions, Cache, Paths, RunSpec};
 use crate::sim::LoopSettings;
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
 use ecoshift_models::power_fit::{PAPER_COEFFS, PAPER_MEDIAN_PCT, PAPER_R2};
 use ecoshift_models::scenario::manifest;
@@ -372,9 +372,10 @@ pub enum ScenarioCommand {
         /// Only this run (e.g. `run-01`).
         #[arg(long)]
         run: Option<String>,
-        /// Write here instead of scenarios/<suite>/.
-        #[arg(long)]
-        out: Option<std::path::PathBuf>,
+        /// Write the regenerated traces into this directory instead of
+        /// scenarios/<suite>/ (the global `--out` is where results/ and reports/ go).
+        #[arg(long, value_name = "DIR")]
+        into: Option<std::path::PathBuf>,
     },
 }
 
@@ -383,8 +384,8 @@ pub fn scenarios(paths: &Paths, c: ScenarioCommand) -> Result<()> {
         ScenarioCommand::List => manifest::discover(&paths.scenarios())?,
         ScenarioCommand::Show { name } => manifest::resolve(&paths.scenarios(), name)?,
         ScenarioCommand::Validate { name } => return validate(paths, name.as_deref()),
-        ScenarioCommand::Generate { suite, run, out } => {
-            return generate(paths, suite, run.as_deref(), out.as_deref())
+        ScenarioCommand::Generate { suite, run, into } => {
+            return generate(paths, suite, run.as_deref(), into.as_deref())
         }
     };
     println!(
@@ -583,18 +584,23 @@ pub struct ExportArgs {
     /// Control cycle (0-based) whose instance to write.
     #[arg(long)]
     pub cycle: usize,
+    /// Vehicle name in vehicles/ or a vehicle TOML file.
     #[arg(long, default_value = "three-speed")]
     pub vehicle: String,
+    /// File format of the instance.
     #[arg(long, value_enum, default_value = "mps")]
     pub format: ExportFormat,
-    #[arg(long, value_enum, default_value = "constant-speed")]
+    /// The lead predictor the closed loop runs with up to the cycle.
+    #[arg(long, value_enum, default_value = "ukf-pw")]
     pub predictor: PredictorKind,
-    /// `miqp` settings as a TOML file (default: the paper preset).
+    /// `miqp` settings as a TOML file (default: `miqp`'s defaults, the `default`
+    /// formulation: McCormick over (v, F_r), the cutoff on the v^2 SOS2 set).
     #[arg(long)]
     pub settings: Option<std::path::PathBuf>,
-    /// Output directory.
-    #[arg(long, default_value = "instances")]
-    pub out: std::path::PathBuf,
+    /// Write the files into this directory (default: instances/ under the global
+    /// `--out`, i.e. under the repository root when it is not given).
+    #[arg(long, value_name = "DIR")]
+    pub into: Option<std::path::PathBuf>,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -627,6 +633,15 @@ pub fn export(paths: &Paths, a: ExportArgs) -> Result<()> {
         None => toml::Table::new(),
     };
     let settings = crate::registry::miqp_settings(&table, &grid).map_err(anyhow::Error::msg)?;
+    // The state at the cycle is where miqp's own plans took the car, so the loop
+    // runs miqp on every cycle before it: say so, as each may take the budget.
+    eprintln!(
+        "running miqp in closed loop over cycles 0..={} of {} (each up to the {:.1} s budget) to reach the state of cycle {}",
+        a.cycle,
+        sc.id,
+        LoopSettings::default().budget_s,
+        a.cycle
+    );
     let inst = crate::export::capture_instance(&sc, &veh, settings, a.predictor, a.cycle)?;
     let stem = format!(
         "{}__c{:03}__{}",
@@ -634,10 +649,11 @@ pub fn export(paths: &Paths, a: ExportArgs) -> Result<()> {
         a.cycle,
         veh.name()
     );
-    std::fs::create_dir_all(&a.out)?;
+    let into = a.into.unwrap_or_else(|| paths.out.join("instances"));
+    std::fs::create_dir_all(&into).with_context(|| format!("creating {}", into.display()))?;
     let mut written = Vec::new();
     let mut put = |ext: &str, text: String| -> Result<()> {
-        let p = a.out.join(format!("{stem}.{ext}"));
+        let p = into.join(format!("{stem}.{ext}"));
         crate::table::write_atomic(&p, text.as_bytes())?;
         written.push(p);
         Ok(())
@@ -658,7 +674,10 @@ pub fn export(paths: &Paths, a: ExportArgs) -> Result<()> {
         "{} cycle {} ({} s): {} variables, our status {}, objective {}",
         sc.id,
         a.cycle,
-        inst.meta.get("time_s").map(String::as_str).unwrap_or("?"),
+        inst.meta
+            .get("time_s")
+            .and_then(serde_json::Value::as_f64)
+            .map_or("?".into(), |t| format!("{t:.1}")),
         inst.problem.n_vars(),
         ours.map_or("-", |o| o.status.as_str()),
         ours.and_then(|o| o.objective)

@@ -8,7 +8,7 @@ use anyhow::{bail, Result};
 use ecoshift_models::scenario::Scenario;
 use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
 use ecoshift_models::Vehicle;
-use ecoshift_strategies::export::{Instance, OurResult, FORMAT_VERSION};
+use ecoshift_strategies::export::{our_result, Instance, OurResult, FORMAT_VERSION};
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::MpcSettings;
 use std::collections::BTreeMap;
@@ -28,15 +28,11 @@ impl Strategy for Capture {
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         let plan = self.inner.plan(input);
         if self.cycle == self.at {
-            if let Some(mp) = self.inner.last_problem() {
-                let ours = OurResult {
-                    status: plan.status.as_str().into(),
-                    objective: plan.stats.objective,
-                    bound: None,
-                    gap: plan.stats.mip_gap,
-                    nodes: plan.stats.nodes,
-                };
-                self.got = Some((mp.problem.clone(), ours));
+            if let (Some(mp), Some(outcome)) = (self.inner.last_problem(), self.inner.last_outcome())
+            {
+                // The branch-and-bound's own outcome: its status, and the bound
+                // beside the gap it certifies.
+                self.got = Some((mp.problem.clone(), our_result(outcome)));
             }
         }
         self.cycle += 1;
@@ -78,12 +74,12 @@ pub fn capture_instance(
         .map(|c| c.time_s)
         .unwrap_or(f64::NAN);
     let meta = BTreeMap::from([
-        ("scenario".to_owned(), sc.id.clone()),
-        ("cycle".to_owned(), cycle.to_string()),
-        ("time_s".to_owned(), format!("{t:.1}")),
-        ("vehicle".to_owned(), vehicle.name().to_owned()),
-        ("predictor".to_owned(), predictor.name().to_owned()),
-        ("formulation".to_owned(), formulation),
+        ("scenario".to_owned(), sc.id.clone().into()),
+        ("cycle".to_owned(), cycle.into()),
+        ("time_s".to_owned(), t.into()),
+        ("vehicle".to_owned(), vehicle.name().into()),
+        ("predictor".to_owned(), predictor.name().into()),
+        ("formulation".to_owned(), formulation.into()),
     ]);
     Ok(Instance {
         format_version: FORMAT_VERSION,

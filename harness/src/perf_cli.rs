@@ -4,7 +4,7 @@
 use crate::gate::{self, instructions, work, GateFile};
 use crate::instances::{self, record};
 use crate::runner::Paths;
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use clap::{Subcommand, ValueEnum};
 use ecoshift_models::Vehicle;
 use std::path::PathBuf;
@@ -15,9 +15,9 @@ pub enum InstancesCommand {
     /// keep a deterministic selection covering every situation. Refuses to replace
     /// an existing set unless --force.
     Record {
-        /// Output directory (default: benches/instances).
-        #[arg(long)]
-        out: Option<PathBuf>,
+        /// Write the recorded set into this directory (default: benches/instances).
+        #[arg(long, value_name = "DIR")]
+        into: Option<PathBuf>,
         /// Number of instances (split evenly over the six situations).
         #[arg(long, default_value_t = 42)]
         count: usize,
@@ -30,24 +30,30 @@ pub enum InstancesCommand {
     },
     /// One line per recorded instance: situation, time, ego speed, spacing.
     List {
-        #[arg(long)]
-        dir: Option<PathBuf>,
+        /// The recorded set to read (default: benches/instances).
+        #[arg(long, value_name = "DIR")]
+        set: Option<PathBuf>,
     },
     /// Write the `miqp` problem of one recorded instance as MPS or LP.
     Export {
+        /// Instance id, as `instances list` prints it.
         #[arg(long)]
         id: String,
+        /// File format of the written problem.
         #[arg(long, value_enum, default_value = "mps")]
         format: TextFormat,
+        /// Vehicle name in vehicles/ whose MIQP to build at the instance's state.
         #[arg(long, default_value = "three-speed")]
         vehicle: String,
-        /// `miqp` settings as a TOML file (default: the defaults).
+        /// `miqp` settings as a TOML file (default: `miqp`'s defaults).
         #[arg(long)]
         settings: Option<PathBuf>,
-        #[arg(long, default_value = "instances")]
-        out: PathBuf,
-        #[arg(long)]
-        dir: Option<PathBuf>,
+        /// Write the file into this directory (default: instances/ under the global `--out`).
+        #[arg(long, value_name = "DIR")]
+        into: Option<PathBuf>,
+        /// The recorded set to read (default: benches/instances).
+        #[arg(long, value_name = "DIR")]
+        set: Option<PathBuf>,
     },
 }
 
@@ -75,13 +81,16 @@ pub enum GateCommand {
     /// Instruction counts (callgrind) of one solve per configuration on the
     /// representative instances, against benches/baseline/instructions.csv.
     Instructions {
+        /// Rewrite benches/baseline/instructions.csv with this run's counts.
         #[arg(long)]
         update: bool,
     },
     /// One replayed solve (what `gate instructions` runs under callgrind).
     SolveOne {
+        /// Configuration name in benches/gates.toml.
         #[arg(long)]
         config: String,
+        /// Recorded instance id (`instances list`).
         #[arg(long)]
         instance: String,
         /// Use the configuration's instruction-gate settings.
@@ -97,12 +106,12 @@ fn gate_file(paths: &Paths) -> Result<GateFile> {
 pub fn instances_cmd(paths: &Paths, c: InstancesCommand) -> Result<()> {
     match c {
         InstancesCommand::Record {
-            out,
+            into,
             count,
             scenario,
             force,
         } => {
-            let out = out.unwrap_or_else(|| instances::default_dir(paths));
+            let out = into.unwrap_or_else(|| instances::default_dir(paths));
             let scenarios = if scenario.is_empty() {
                 record::DEFAULT_SCENARIOS
                     .iter()
@@ -130,8 +139,8 @@ pub fn instances_cmd(paths: &Paths, c: InstancesCommand) -> Result<()> {
             );
             Ok(())
         }
-        InstancesCommand::List { dir } => {
-            let dir = dir.unwrap_or_else(|| instances::default_dir(paths));
+        InstancesCommand::List { set } => {
+            let dir = set.unwrap_or_else(|| instances::default_dir(paths));
             print!("{}", instances::list_table(&instances::load(&dir)?));
             Ok(())
         }
@@ -140,19 +149,25 @@ pub fn instances_cmd(paths: &Paths, c: InstancesCommand) -> Result<()> {
             format,
             vehicle,
             settings,
-            out,
-            dir,
+            into,
+            set,
         } => {
-            let dir = dir.unwrap_or_else(|| instances::default_dir(paths));
+            let dir = set.unwrap_or_else(|| instances::default_dir(paths));
+            let out = into.unwrap_or_else(|| paths.out.join("instances"));
             let set = instances::load(&dir)?;
             let rec = instances::find(&set, &id)?;
-            let veh = Vehicle::load(&paths.vehicle(&vehicle))?;
+            let veh = Vehicle::load(&crate::cli::vehicle_path(paths, &vehicle)?)?;
             let table: toml::Table = match &settings {
-                Some(p) => toml::from_str(&std::fs::read_to_string(p)?)?,
+                Some(p) => {
+                    let text = std::fs::read_to_string(p)
+                        .with_context(|| format!("reading settings {}", p.display()))?;
+                    toml::from_str(&text).with_context(|| format!("{}", p.display()))?
+                }
                 None => toml::Table::new(),
             };
             let lp = matches!(format, TextFormat::Lp);
             let text = instances::export_text(rec, &veh, &table, lp)?;
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
             let p = out.join(format!(
                 "{id}__{}.{}",
                 veh.name(),

@@ -26,6 +26,30 @@ pub struct PlanInput<'a> {
     pub oracle: Option<&'a Scenario>,
 }
 
+/// How far past the loop's budget a cycle (problem building + solve) may end
+/// and still count as within it [s]: 20 ms, whatever the budget.
+///
+/// A strategy with a time limit (`miqp`, `enum`, the NLP solvers) reads the clock
+/// between branch-and-bound nodes or iterations, so a cycle stopped correctly at
+/// the limit ends one node or iteration plus the return of its plan after it. That
+/// slack is the length of one node, not a share of the budget, so the tolerance
+/// is absolute. Measured on the 2-core benchmark machine, 1 s budget
+/// (`results/paper`, `results/miqp-seeds`): `miqp` overshoots by ~10 ms at p50
+/// and by more than 20 ms on 2.4 % of its 1 590 cycles, `enum` by at most 15.6 ms.
+/// A cycle beyond this tolerance did overrun: a node that could not be
+/// interrupted (`miqp` with the piecewise McCormick formulation, whose nodes are
+/// longer, on 197 of its 269 cycles), or a plan that came too late to be used. The
+/// report's solve-time table states it (`over_budget_rule` in the harness). A
+/// controller outside the process (`external`) whose reply comes later than the
+/// budget plus this tolerance is not used: the same rule.
+pub const OVER_BUDGET_TOLERANCE_S: f64 = 0.020;
+
+/// A cycle that took `elapsed_s` (build + solve) is over a budget of `budget_s`
+/// when it ran past the budget by more than [`OVER_BUDGET_TOLERANCE_S`].
+pub fn over_budget(elapsed_s: f64, budget_s: f64) -> bool {
+    elapsed_s > budget_s + OVER_BUDGET_TOLERANCE_S
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SolveStatus {

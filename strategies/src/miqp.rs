@@ -30,6 +30,8 @@ pub struct Miqp {
     shifts: ShiftMemory,
     /// The last problem solved (for export and inspection).
     last: Option<MpcProblem>,
+    /// The branch-and-bound outcome of that problem (None when it was not solved).
+    last_outcome: Option<crate::bnb::BnbOutcome>,
     /// The schedule seeds `settings.seeds` turns on ([`crate::mpc::seeds`]).
     seeds: Vec<ScheduleSeed>,
     /// Seeds turned on that could not be built for these settings (e.g. a
@@ -49,6 +51,7 @@ impl Miqp {
             prev: None,
             shifts: ShiftMemory::default(),
             last: None,
+            last_outcome: None,
         }
     }
     /// `miqp/<formulation label>`, for results tables.
@@ -62,12 +65,18 @@ impl Miqp {
     pub fn last_problem(&self) -> Option<&MpcProblem> {
         self.last.as_ref()
     }
+    /// The branch-and-bound outcome of the most recent `plan` call's problem, with
+    /// its certified bound (None before the first, or when the cycle was not solved).
+    pub fn last_outcome(&self) -> Option<&crate::bnb::BnbOutcome> {
+        self.last_outcome.as_ref()
+    }
     /// Forget the warm start (e.g. between runs).
     pub fn reset(&mut self) {
         self.prev = None;
         self.prepared = None;
         self.shifts.reset();
         self.last = None;
+        self.last_outcome = None;
     }
     /// This cycle's problem: the MIQP with the shift rows of `gear_change`.
     fn build(&self, input: &PlanInput<'_>) -> Result<MpcProblem, BuildError> {
@@ -108,6 +117,9 @@ impl Strategy for Miqp {
                 let mut stats = ecoshift_models::strategy::SolveStats::default();
                 stats.extra.insert(e.stat_key().into(), 1.0);
                 self.prev = None;
+                // No problem this cycle: the previous one must not pass for it.
+                self.last = None;
+                self.last_outcome = None;
                 // A cycle without a usable state cannot date its gear commands.
                 self.shifts.reset();
                 return fallback_plan(
@@ -168,6 +180,7 @@ impl Strategy for Miqp {
             }
         };
         self.last = Some(mp);
+        self.last_outcome = Some(sol.outcome);
         self.shifts
             .record(input.ego.time_s, input.ego.gear, plan.dt_s, &plan.gear);
         plan

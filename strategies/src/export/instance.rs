@@ -1,5 +1,6 @@
 //! Our own instance format: JSON holding the exact [`Problem`], what our solver
-//! found, and free-form metadata (scenario, cycle, vehicle, formulation).
+//! found, and metadata (scenario, cycle, time, vehicle, formulation) as typed
+//! JSON values: numbers are numbers.
 //! `.ci/scip_check.py` reads `ours` from it to compare with SCIP.
 
 use crate::milp::Problem;
@@ -7,7 +8,10 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-pub const FORMAT_VERSION: u32 = 1;
+/// 2: `meta` values are JSON values (numbers as numbers); 1 had strings only.
+pub const FORMAT_VERSION: u32 = 2;
+/// Versions `read_instance` accepts: a version-1 file is a valid version-2 one.
+const READABLE_VERSIONS: std::ops::RangeInclusive<u32> = 1..=FORMAT_VERSION;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OurResult {
@@ -22,7 +26,7 @@ pub struct OurResult {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Instance {
     pub format_version: u32,
-    pub meta: BTreeMap<String, String>,
+    pub meta: BTreeMap<String, serde_json::Value>,
     pub ours: Option<OurResult>,
     pub problem: Problem,
 }
@@ -36,9 +40,9 @@ pub fn read_instance(path: &Path) -> Result<Instance, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let inst: Instance = serde_json::from_str(&text)
         .map_err(|e| format!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?;
-    if inst.format_version != FORMAT_VERSION {
+    if !READABLE_VERSIONS.contains(&inst.format_version) {
         return Err(format!(
-            "{}: format_version {} (expected {FORMAT_VERSION})",
+            "{}: format_version {} (expected 1 to {FORMAT_VERSION})",
             path.display(),
             inst.format_version
         ));

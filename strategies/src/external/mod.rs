@@ -3,7 +3,8 @@
 //!
 //! The budget and the faults stay the harness's: each cycle is timed from the
 //! `cycle` message to the `plan` reply (the round trip is part of the solve
-//! time); a reply later than the cycle's budget is not used, the harness's
+//! time); a reply later than the cycle's budget plus the over-budget tolerance
+//! (`models::strategy::OVER_BUDGET_TOLERANCE_S`) is not used, the harness's
 //! fallback is (status `fallback`, stat `late_reply_s`); a child that crashes,
 //! hangs past `reply_timeout_s`, breaks the protocol or replies `error` is a
 //! [`Strategy::fault`] naming the command and the cycle, which ends the run as
@@ -15,7 +16,7 @@ pub mod protocol;
 
 use child::{ControllerProcess, Received};
 use ecoshift_models::grid::LoopGrid;
-use ecoshift_models::strategy::{Artifact, Plan, PlanInput, Strategy};
+use ecoshift_models::strategy::{over_budget, Artifact, Plan, PlanInput, Strategy};
 use ecoshift_models::Vehicle;
 use protocol::{FromController, ToController, VehicleInfo, PROTOCOL_VERSION};
 use serde::{Deserialize, Serialize};
@@ -240,7 +241,8 @@ impl Strategy for External {
         let took = t0.elapsed().as_secs_f64();
         match reply {
             Ok(FromController::Plan(wire)) if wire.cycle == cycle => {
-                if took > input.time_limit_s {
+                // The same rule as the over-budget count: budget plus its tolerance.
+                if over_budget(took, input.time_limit_s) {
                     let mut p = fallback();
                     p.stats.extra.insert("late_reply_s".into(), took);
                     return p;
