@@ -356,7 +356,10 @@ pub enum ScenarioCommand {
     /// One line per scenario: duration, distance, lead stops, signals, connected share, speeds.
     List,
     /// Details of one scenario (`suite/run`) or of every run of a suite.
-    Show { name: String },
+    Show {
+        /// A suite (`paper-sumo`) or a scenario (`paper-sumo/run-01`).
+        name: String,
+    },
     /// Check every committed trace. Errors (unusable: time backwards, speed < 0,
     /// positions inconsistent with speeds, ego not behind the lead, a recording cut
     /// before the road's end, a scenario that cannot be loaded) fail; warnings

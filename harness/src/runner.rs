@@ -184,6 +184,20 @@ pub fn expand(exp: &Experiment, paths: &Paths) -> Result<Vec<RunSpec>> {
             vehicles.push(v);
         }
     }
+    // A selection that selects nothing is a typo, not a smaller experiment.
+    for (i, strat) in exp.strategies.iter().enumerate() {
+        for p in strat.vehicles.iter().flatten() {
+            if !vehicles.iter().any(|v| v.selected_by(p)) {
+                bail!(
+                    "experiment `{}`: strategies[{i}] (`{}` `{}`): field `vehicles`: `{p}` selects none of the experiment's vehicles ({})",
+                    exp.name,
+                    strat.kind.name(),
+                    strat.preset,
+                    vehicles.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(", ")
+                );
+            }
+        }
+    }
     let mut out = Vec::new();
     for (id, path) in &scen {
         for strat in &exp.strategies {
@@ -192,7 +206,7 @@ pub fn expand(exp: &Experiment, paths: &Paths) -> Result<Vec<RunSpec>> {
                 if strat
                     .vehicles
                     .as_ref()
-                    .is_some_and(|v| !v.contains(veh) && !v.contains(&var.base))
+                    .is_some_and(|v| !v.iter().any(|p| var.selected_by(p)))
                 {
                     continue;
                 }

@@ -122,3 +122,62 @@ pub fn variants(base: &str, sweeps: &[Sweep]) -> Result<Vec<VehicleVariant>> {
     }
     Ok(out)
 }
+
+impl VehicleVariant {
+    /// Whether a strategy's `vehicles` entry selects this variant: its base name
+    /// (every variant of that vehicle), its exact name, or a pattern in which `*`
+    /// stands for any text, e.g. `three-speed@motor=id3,*mass=1848*`.
+    pub fn selected_by(&self, pattern: &str) -> bool {
+        if pattern == self.base || pattern == self.name {
+            return true;
+        }
+        pattern.contains('*') && glob_match(pattern, &self.name)
+    }
+}
+
+/// `*`-only glob over the whole of `text`.
+fn glob_match(pattern: &str, text: &str) -> bool {
+    let parts: Vec<&str> = pattern.split('*').collect();
+    let (first, last) = (parts[0], parts[parts.len() - 1]);
+    if !text.starts_with(first) || text.len() < first.len() + last.len() || !text.ends_with(last)
+    {
+        return false;
+    }
+    let mut rest = &text[first.len()..text.len() - last.len()];
+    for p in &parts[1..parts.len() - 1] {
+        match rest.find(p) {
+            Some(i) => rest = &rest[i + p.len()..],
+            None => return false,
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod selection_tests {
+    use super::*;
+
+    fn variant(name: &str) -> VehicleVariant {
+        VehicleVariant {
+            name: name.into(),
+            base: name.split('@').next().unwrap().into(),
+            overrides: vec![],
+        }
+    }
+
+    #[test]
+    fn a_pattern_selects_by_base_exact_name_or_glob() {
+        let v = variant("three-speed@motor=id3,eta=0.83,mass=1848");
+        assert!(v.selected_by("three-speed"));
+        assert!(v.selected_by("three-speed@motor=id3,eta=0.83,mass=1848"));
+        assert!(v.selected_by("three-speed@motor=id3,*"));
+        assert!(v.selected_by("three-speed@*mass=1848"));
+        assert!(v.selected_by("*eta=0.83*"));
+        assert!(!v.selected_by("three-speed@motor=pm100,*"));
+        assert!(!v.selected_by("three-speed@*mass=1948"));
+        assert!(!v.selected_by("single-speed"));
+        // Without a `*` a pattern is a name: no prefix matching.
+        assert!(!v.selected_by("three-speed@motor=id3"));
+        assert!(!variant("three-speed@a=1").selected_by("three-speed@a=1*a=1"));
+    }
+}
