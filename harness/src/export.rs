@@ -28,7 +28,8 @@ impl Strategy for Capture {
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         let plan = self.inner.plan(input);
         if self.cycle == self.at {
-            if let (Some(mp), Some(outcome)) = (self.inner.last_problem(), self.inner.last_outcome())
+            if let (Some(mp), Some(outcome)) =
+                (self.inner.last_problem(), self.inner.last_outcome())
             {
                 // The branch-and-bound's own outcome: its status, and the bound
                 // beside the gap it certifies.

@@ -5,7 +5,13 @@
 //! or `data/` is read, so a results folder copied elsewhere reports the same.
 
 mod breakeven;
+mod compare;
+#[cfg(test)]
+mod consistency;
+mod decomposition;
+mod dp_gap;
 mod figures;
+mod paper_causes;
 mod paper_table;
 mod prediction_fig;
 
@@ -14,6 +20,7 @@ mod plot;
 mod safety;
 mod sensitivity;
 mod sensitivity_hist;
+mod solve_time;
 mod sweep_table;
 mod tables;
 #[cfg(test)]
@@ -268,6 +275,7 @@ pub fn write_report(paths: &Paths, exp: &str, allow_partial: bool) -> Result<Cov
             data.rows.iter().filter(|r| !r.ok).count()
         )?;
     }
+    writeln!(md, "{}\n", compare::SIGN_CONVENTION)?;
     // Sweep studies lead with their own section; the generic tables follow.
     if let Some(s) = sensitivity::section(&data, &fig_dir)? {
         md.push_str(&s);
@@ -285,7 +293,10 @@ pub fn write_report(paths: &Paths, exp: &str, allow_partial: bool) -> Result<Cov
     if let Some(t) = paper_table::paper_vs_ecoshift(&data) {
         md.push_str(&t);
     }
-    md.push_str(&tables::solve_time(&data));
+    if let Some(d) = decomposition::section(&data, &fig_dir)? {
+        md.push_str(&d);
+    }
+    md.push_str(&solve_time::solve_time(&data));
     md.push_str(&work::solver_work(&data));
     md.push_str(&tables::safety_comfort(&data));
     if let Some(v) = violations::section(paths, &data, &["dp", "miqp", "nmpc", "dp-mpc"])? {

@@ -58,10 +58,10 @@ macro_rules! render {
 }
 pub(crate) use render;
 
-/// The paper's colours: blue = three-speed, orange = single-speed.
+/// The colour of a figure's one data line (the lead signal figure): series of
+/// strategies take their fixed colours from `figures::palette` instead.
 pub const BLUE: RGBColor = RGBColor(31, 119, 180);
-pub const ORANGE: RGBColor = RGBColor(255, 127, 14);
-/// tab10 plus two: enough that strategies in one figure rarely share a colour.
+/// tab10 plus two, for series that are not strategies (the prediction figure's predictors).
 pub const PALETTE: [RGBColor; 12] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
@@ -95,6 +95,24 @@ pub fn ramp(x: f64) -> RGBColor {
         c(stops[i].1, stops[i + 1].1),
         c(stops[i].2, stops[i + 1].2),
     )
+}
+
+/// Maps x in [-1, 1] to a diverging blue - white - red colour (signed values
+/// around zero, e.g. residuals: white is zero whatever the range).
+pub fn diverging(x: f64) -> RGBColor {
+    let (blue, white, red) = (
+        (33.0, 102.0, 172.0),
+        (247.0, 247.0, 247.0),
+        (178.0, 24.0, 43.0),
+    );
+    let x = x.clamp(-1.0, 1.0);
+    let (a, b, f) = if x < 0.0 {
+        (white, blue, -x)
+    } else {
+        (white, red, x)
+    };
+    let c = |p: f64, q: f64| (p + f * (q - p)) as u8;
+    RGBColor(c(a.0, b.0), c(a.1, b.1), c(a.2, b.2))
 }
 
 /// Error conversion for plotters' backend-generic errors.

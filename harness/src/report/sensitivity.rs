@@ -9,14 +9,13 @@
 //! is compared with the single-speed `nmpc` (the paper's comparison). Only
 //! scenarios both ran are compared.
 
-use super::breakeven::{break_even, BreakEven};
-use super::plot::{pe, render, PALETTE};
+use super::breakeven::break_even;
+use super::figures::sensitivity_fig::Line;
 use super::tables::wh_per_km;
 use super::ReportData;
 use super::SINGLE_SPEED;
 use crate::runner::RunRow;
 use anyhow::Result;
-use plotters::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;
 use std::path::Path;
@@ -32,6 +31,33 @@ pub fn map_of(r: &RunRow) -> String {
     variant_label(&r.vehicle, "motor").unwrap_or_else(|| "as-file".into())
 }
 
+/// The sweep label of a point that keeps the vehicle file's own value: such a
+/// point is the plain vehicle, not a variant of it, and is left out of names.
+pub const AS_FILE: &str = "as-file";
+
+/// The variant's other swept settings (not the motor map nor the efficiency),
+/// e.g. `mass=1848` for the mass-neutral three-speed; empty for a plain one.
+pub fn extras_of(r: &RunRow) -> String {
+    let Some((_, rest)) = r.vehicle.split_once('@') else {
+        return String::new();
+    };
+    rest.split(',')
+        .filter(|kv| {
+            let (k, v) = kv.split_once('=').unwrap_or((kv, ""));
+            k != "motor" && k != "eta" && v != AS_FILE
+        })
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// The curve a three-speed row belongs to: its motor map plus its other settings.
+fn setting_of(r: &RunRow) -> String {
+    match extras_of(r) {
+        e if e.is_empty() => map_of(r),
+        e => format!("{} {e}", map_of(r)),
+    }
+}
+
 /// The row's swept gearbox efficiency, if any.
 pub fn eta_of(r: &RunRow) -> Option<f64> {
     let v: serde_json::Value = serde_json::from_str(&r.overrides).ok()?;
@@ -42,11 +68,14 @@ fn is_single(r: &RunRow) -> bool {
     r.vehicle_base == SINGLE_SPEED
 }
 
+/// What a three-speed strategy is compared with on the single-speed: itself,
+/// except the MPCs that need a gearbox to differ from `nmpc` (`miqp` is the
+/// paper's comparison with the single-speed `nmpc`; `relaxed-nmpc` on one ratio
+/// is `nmpc`).
 fn reference_strategy(strategy: &str) -> &str {
-    if strategy == "miqp" {
-        "nmpc"
-    } else {
-        strategy
+    match strategy {
+        "miqp" | "relaxed-nmpc" => "nmpc",
+        s => s,
     }
 }
 
@@ -58,16 +87,19 @@ pub fn curves(data: &ReportData) -> Curves {
     let mut groups: BTreeMap<(String, String, String, u64), Vec<&RunRow>> = BTreeMap::new();
     for r in ok.iter().filter(|r| !is_single(r)) {
         if let Some(eta) = eta_of(r) {
-            let key = (r.suite.clone(), map_of(r), label(r), eta.to_bits());
+            let key = (r.suite.clone(), setting_of(r), label(r), eta.to_bits());
             groups.entry(key).or_default().push(r);
         }
     }
     let mut out = Curves::new();
     for ((suite, map, strat, eta), rows) in groups {
         let reference = reference_strategy(&strat);
+        // The single-speed reference has the same motor map (it has no gearbox
+        // to make lighter and no shifts).
+        let motor = map_of(rows[0]);
         let refs: BTreeMap<&str, &RunRow> = ok
             .iter()
-            .filter(|r| is_single(r) && label(r) == reference && map_of(r) == map)
+            .filter(|r| is_single(r) && label(r) == reference && map_of(r) == motor)
             .map(|r| (r.scenario.as_str(), *r))
             .collect();
         let both: Vec<&RunRow> = rows
@@ -145,86 +177,89 @@ pub fn section(data: &ReportData, dir: &Path) -> Result<Option<String>> {
     let suites: BTreeSet<&String> = c.keys().map(|k| &k.0).collect();
     for suite in suites {
         let lines: Vec<Line<'_>> = c.iter().filter(|(k, _)| &k.0 == suite).collect();
-        md.push_str(&figure(suite, &lines, dir)?);
+        md.push_str(&super::figures::sensitivity_fig::draw(suite, &lines, dir)?);
     }
     Ok(Some(md))
 }
 
-type Line<'a> = (&'a (String, String, String), &'a Vec<(f64, f64, usize)>);
+#[cfg(test)]
+mod tests {
+    use super::super::test_rows::{data, row};
+    use super::*;
 
-fn figure(suite: &str, lines: &[Line<'_>], dir: &Path) -> Result<String> {
-    let ys: Vec<f64> = lines
-        .iter()
-        .flat_map(|(_, p)| p.iter().map(|q| q.1))
-        .collect();
-    let lo = ys.iter().copied().fold(0.0, f64::min) - 3.0;
-    let hi = ys.iter().copied().fold(0.0, f64::max) + 3.0;
-    let maps: Vec<&String> = {
-        let s: BTreeSet<&String> = lines.iter().map(|(k, _)| &k.1).collect();
-        s.into_iter().collect()
-    };
-    let name = format!("sensitivity_{suite}");
-    render!(dir, name, (1000, 650), |root| {
-        let mut ch = ChartBuilder::on(root)
-            .caption(
-                format!("{suite}: three-speed energy vs single-speed [%] against three-speed gearbox efficiency"),
-                ("sans-serif", 18),
-            )
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.82..0.98, lo..hi)
-            .map_err(pe)?;
-        ch.configure_mesh()
-            .x_desc("three-speed gearbox efficiency (single-speed: 0.93)")
-            .y_desc("three-speed vs single-speed energy [%]")
-            .draw()
-            .map_err(pe)?;
-        ch.draw_series(LineSeries::new(
-            [(0.82, 0.0), (0.98, 0.0)],
-            BLACK.stroke_width(2),
-        ))
-        .map_err(pe)?;
-        ch.draw_series(LineSeries::new([(0.93, lo), (0.93, hi)], BLACK.mix(0.3)))
-            .map_err(pe)?;
-        for (k, pts) in lines {
-            let colr = PALETTE[maps.iter().position(|m| **m == k.1).unwrap_or(0) % PALETTE.len()];
-            let dp = k.2 == "dp";
-            let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1)).collect();
-            let style = colr.stroke_width(if dp { 3 } else { 1 });
-            ch.draw_series(LineSeries::new(xy.clone(), style))
-                .map_err(pe)?
-                .label(format!("{} / {}", k.1, k.2))
-                .legend(move |(x, y)| {
-                    PathElement::new(
-                        vec![(x, y), (x + 20, y)],
-                        colr.stroke_width(if dp { 3 } else { 1 }),
-                    )
-                });
-            if dp {
-                ch.draw_series(xy.iter().map(|p| Circle::new(*p, 4, colr.filled())))
-                    .map_err(pe)?;
-            } else {
-                ch.draw_series(xy.iter().map(|p| TriangleMarker::new(*p, 6, colr.filled())))
-                    .map_err(pe)?;
-            }
-            if let Some(BreakEven::At { x, .. }) = break_even(&xy) {
-                ch.draw_series([Cross::new((x, 0.0), 9, colr.stroke_width(3))])
-                    .map_err(pe)?;
-                ch.draw_series([Text::new(
-                    format!("{x:.3}"),
-                    (x, 0.0 + (hi - lo) * 0.03),
-                    ("sans-serif", 13).into_font().color(&colr),
-                )])
-                .map_err(pe)?;
-            }
+    /// A run on a sweep variant, with its efficiency override as the runner writes it.
+    fn variant(strategy: &str, scenario: &str, name: &str, eta: Option<f64>, wh: f64) -> RunRow {
+        let mut r = row(strategy, scenario, name, 1.0, wh);
+        r.vehicle_base = name.split('@').next().unwrap().into();
+        if let Some(e) = eta {
+            r.overrides = format!("{{\"transmission.efficiency\":{e}}}");
         }
-        ch.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(pe)?;
-        Ok(())
-    })
+        r
+    }
+
+    #[test]
+    fn mass_and_shift_variants_are_their_own_curves_against_the_same_motor() {
+        assert_eq!(
+            extras_of(&variant(
+                "dp",
+                "s/a",
+                "three-speed@motor=id3,eta=0.83,mass=as-file,shift=as-file",
+                None,
+                1.0
+            )),
+            ""
+        );
+        assert_eq!(
+            extras_of(&variant(
+                "dp",
+                "s/a",
+                "three-speed@motor=id3,eta=0.83,mass=1848,shift=as-file",
+                None,
+                1.0
+            )),
+            "mass=1848"
+        );
+        let rows = vec![
+            variant("dp", "s/a", "single-speed@motor=id3", None, 100.0),
+            variant(
+                "dp",
+                "s/a",
+                "three-speed@motor=id3,eta=0.83,mass=as-file,shift=as-file",
+                Some(0.83),
+                110.0,
+            ),
+            variant(
+                "dp",
+                "s/a",
+                "three-speed@motor=id3,eta=0.83,mass=1848,shift=as-file",
+                Some(0.83),
+                105.0,
+            ),
+            variant(
+                "dp",
+                "s/a",
+                "three-speed@motor=id3,eta=0.83,mass=as-file,shift=0.5s",
+                Some(0.83),
+                112.0,
+            ),
+            // relaxed-nmpc is compared with the single-speed nmpc.
+            variant("nmpc", "s/a", "single-speed@motor=id3", None, 120.0),
+            variant(
+                "relaxed-nmpc",
+                "s/a",
+                "three-speed@motor=id3,eta=0.83,mass=as-file,shift=as-file",
+                Some(0.83),
+                126.0,
+            ),
+        ];
+        let c = curves(&data(rows));
+        let at = |setting: &str, strat: &str| {
+            c[&("s".to_owned(), setting.to_owned(), strat.to_owned())][0].1
+        };
+        assert!((at("id3", "dp") - 10.0).abs() < 1e-9);
+        assert!((at("id3 mass=1848", "dp") - 5.0).abs() < 1e-9);
+        assert!((at("id3 shift=0.5s", "dp") - 12.0).abs() < 1e-9);
+        assert!((at("id3", "relaxed-nmpc") - 5.0).abs() < 1e-9);
+        assert_eq!(c.len(), 4, "{:?}", c.keys().collect::<Vec<_>>());
+    }
 }

@@ -5,8 +5,11 @@
 //! efficiency) and a table of energy-weighted mean efficiencies: what gear choice
 //! does to where the motor runs.
 
-use super::plot::{pe, render, BLUE, ORANGE};
-use super::sensitivity::{eta_of, map_of};
+use super::figures::legend::{legend, Sample};
+use super::figures::looks::looks;
+use super::figures::style::{line, Look};
+use super::plot::{pe, render};
+use super::sensitivity::{eta_of, extras_of, map_of};
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
 use crate::runner::{Paths, RunRow};
@@ -80,7 +83,9 @@ pub fn section(paths: &Paths, data: &ReportData, dir: &Path) -> Result<Option<St
     let dp: Vec<&RunRow> = data
         .rows
         .iter()
-        .filter(|r| r.ok && r.strategy == "dp" && r.suite == "paper-sumo")
+        .filter(|r| {
+            r.ok && r.strategy == "dp" && r.suite == "paper-sumo" && extras_of(r).is_empty()
+        })
         .collect();
     let maps: BTreeSet<String> = dp.iter().map(|r| map_of(r)).collect();
     let mut md = format!("### Motor operating points per map (dp, paper-sumo; three-speed at gearbox efficiency {ETA_SAME})\n\nMotoring efficiency = shaft / electrical energy over steps with more than 0.5 kW shaft power; regeneration = electrical / shaft energy. Speed histogram: share of moving time per {W_BIN} rad/s bin; efficiency histogram: share of motoring electrical energy per {E_BIN} efficiency bin.\n\n| motor map | vehicle | runs | motoring efficiency | regeneration efficiency | moving time below 300 rad/s |\n|---|---|---:|---:|---:|---:|\n");
@@ -123,9 +128,17 @@ pub fn section(paths: &Paths, data: &ReportData, dir: &Path) -> Result<Option<St
 
 fn figure(map: &str, one: &Ops, three: &Ops, dir: &Path) -> Result<String> {
     let name = format!("operating_hist_{map}");
-    render!(dir, name, (1200, 500), |root| {
-        let panels = root.split_evenly((1, 2));
-        let series = [(one, ORANGE, SINGLE_SPEED), (three, BLUE, THREE_SPEED)];
+    // dp's fixed colour for both; the vehicle's line style tells them apart.
+    let keys = [SINGLE_SPEED, THREE_SPEED].map(|v| ("dp".to_owned(), v.to_owned()));
+    let lk: Vec<Look> = looks(&keys);
+    let series = [(one, lk[0], SINGLE_SPEED), (three, lk[1], THREE_SPEED)];
+    let rows: Vec<(String, Sample)> = series
+        .iter()
+        .map(|(_, l, v)| (format!("dp / {v}"), Sample::Line(*l)))
+        .collect();
+    render!(dir, name, (1400, 500), |root| {
+        let (plots, side) = root.split_horizontally(1200);
+        let panels = plots.split_evenly((1, 2));
         let top_w = series
             .iter()
             .flat_map(|s| s.0.speed_time.iter())
@@ -145,19 +158,9 @@ fn figure(map: &str, one: &Ops, three: &Ops, dir: &Path) -> Result<String> {
             .y_desc("share of moving time [%]")
             .draw()
             .map_err(pe)?;
-        for (o, colr, label) in series {
-            let pts = steps(&o.speed_time, 0.0, W_BIN);
-            c.draw_series(LineSeries::new(pts, colr.stroke_width(2)))
-                .map_err(pe)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colr.stroke_width(2))
-                });
+        for (o, look, _) in series {
+            line(&mut c, steps(&o.speed_time, 0.0, W_BIN), look)?;
         }
-        c.configure_series_labels()
-            .border_style(BLACK)
-            .draw()
-            .map_err(pe)?;
         let top_e = series
             .iter()
             .flat_map(|s| s.0.eff_energy.iter())
@@ -177,21 +180,10 @@ fn figure(map: &str, one: &Ops, three: &Ops, dir: &Path) -> Result<String> {
             .y_desc("share of motoring energy [%]")
             .draw()
             .map_err(pe)?;
-        for (o, colr, label) in series {
-            let pts = steps(&o.eff_energy, E_LO, E_BIN);
-            c.draw_series(LineSeries::new(pts, colr.stroke_width(2)))
-                .map_err(pe)?
-                .label(label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colr.stroke_width(2))
-                });
+        for (o, look, _) in series {
+            line(&mut c, steps(&o.eff_energy, E_LO, E_BIN), look)?;
         }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .border_style(BLACK)
-            .draw()
-            .map_err(pe)?;
-        Ok(())
+        legend(&side, &rows)
     })
 }
 

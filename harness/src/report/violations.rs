@@ -1,13 +1,17 @@
 //! Where spacing violations happen (issue 15, 4a): the metric's violation time
 //! (gap < d_min + h_min v on the true lead, every plant step) split into the part
 //! the start state forces (the violation continuous from the run's first step)
-//! and the rest, for every (suite, strategy, vehicle) from the steps files.
+//! and the rest, for every (suite, strategy-preset, vehicle) from the steps
+//! files: the same groups and labels as the energy and safety tables (a preset is
+//! its own row, never pooled with its strategy's default).
 
+use super::tables::label;
 use super::ReportData;
 use crate::metrics::SpacingLimits;
 use crate::runner::{Paths, RunRow};
 use crate::table::f64_col;
 use anyhow::Result;
+use polars::prelude::DataFrame;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -31,13 +35,22 @@ pub fn split(gap: &[f64], speed: &[f64], limits: SpacingLimits) -> (usize, usize
 }
 
 pub fn section(paths: &Paths, data: &ReportData, strategies: &[&str]) -> Result<Option<String>> {
+    table(data, strategies, |r| data.steps(paths, &r.key))
+}
+
+/// The section from each run's steps (`steps`: None for a run without them).
+fn table(
+    data: &ReportData,
+    strategies: &[&str],
+    steps: impl Fn(&RunRow) -> Option<DataFrame>,
+) -> Result<Option<String>> {
     let mut agg: BTreeMap<Key, Acc> = BTreeMap::new();
     for r in data
         .rows
         .iter()
         .filter(|r| r.ok && strategies.contains(&r.strategy.as_str()))
     {
-        let Some(df) = data.steps(paths, &r.key) else {
+        let Some(df) = steps(r) else {
             continue;
         };
         let (Ok(g), Ok(v), Ok(t)) = (
@@ -71,13 +84,13 @@ pub fn section(paths: &Paths, data: &ReportData, strategies: &[&str]) -> Result<
     Ok(Some(md))
 }
 
-/// (suite, strategy, vehicle).
+/// (suite, strategy-preset label, vehicle).
 type Key = (String, String, String);
 /// (runs, violation, from the start, later [s], worst later shortfall [m]).
 type Acc = (usize, f64, f64, f64, f64);
 
 fn key(r: &RunRow) -> Key {
-    (r.suite.clone(), r.strategy.clone(), r.vehicle.clone())
+    (r.suite.clone(), label(r), r.vehicle.clone())
 }
 
 #[cfg(test)]
@@ -92,5 +105,24 @@ mod tests {
         let (s, l, w) = split(&gap, &v, SpacingLimits::default());
         assert_eq!((s, l), (2, 1));
         assert!((w - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_preset_is_its_own_row_as_in_the_other_tables() {
+        use crate::report::test_rows::{data, row};
+        use polars::prelude::*;
+        let mut fit = row("dp-mpc", "s/a", "single-speed", 5.0, 100.0);
+        fit.preset = "paper-fit".into();
+        fit.key += "-fit";
+        let d = data(vec![row("dp-mpc", "s/a", "single-speed", 5.0, 100.0), fit]);
+        let steps = |_: &RunRow| {
+            df!("gap_m" => [50.0, 50.0], "speed_m_s" => [10.0, 10.0], "time_s" => [0.0, 0.1]).ok()
+        };
+        let md = table(&d, &["dp-mpc"], steps).unwrap().unwrap();
+        assert!(md.contains("| s | dp-mpc | single-speed | 1 |"), "{md}");
+        assert!(
+            md.contains("| s | dp-mpc-paper-fit | single-speed | 1 |"),
+            "{md}"
+        );
     }
 }

@@ -3,17 +3,31 @@
 //! per figure. Each draws from the results folder only: the run tables, the
 //! steps of the runs it shows, and `figure_inputs.json` for what runs do not
 //! hold (motor maps, signal plans, gear counts; [`crate::figure_inputs`]).
+//!
+//! Every series of every figure takes its strategy's fixed colour
+//! ([`palette`]) and its vehicle's line style, marker or fill ([`looks`]);
+//! legends and colour bars sit beside the data, never on it.
 
+mod bars;
+mod cdf_series;
+pub(super) mod decomposition_fig;
 mod energy_bars;
+mod labels;
 mod lead_signals;
+pub(super) mod legend;
+pub(super) mod looks;
+mod maps;
 mod operating_points;
+mod palette;
 mod problems;
 mod profiles;
+mod ratio;
 mod residual;
 mod select;
+pub(super) mod sensitivity_fig;
 mod solve_cdf;
 mod states;
-mod style;
+pub(super) mod style;
 
 use super::ReportData;
 use crate::runner::Paths;

@@ -1,14 +1,25 @@
 //! Motor operating points of the compared pair over the multi-speed vehicle's
-//! efficiency map and torque envelope, both as recorded in `figure_inputs.json`.
+//! efficiency map and torque envelope, both as recorded in `figure_inputs.json`;
+//! the map's colour bar and the legend beside it, outside the data. Points take
+//! the strategy's colour and the vehicle's marker, outlined so they read on any
+//! map colour.
 
-use super::super::plot::{pe, ramp, render, BLUE, ORANGE};
+use super::super::plot::{pe, ramp, render};
+use super::super::tables::label;
 use super::super::ReportData;
-use super::select::{compared, vehicle};
-use super::style::motor_map_axes;
+use super::legend::{legend, Sample};
+use super::looks::looks;
+use super::maps::{colour_bar, motor_map_axes, ColourBar, BAR_AREA};
+use super::select::{compared, run_label, vehicle};
+use super::style::markers;
 use super::Figure;
 use crate::runner::Paths;
 use plotters::prelude::*;
 use std::path::Path;
+
+/// The efficiency range the map's colours span.
+const ETA_LO: f64 = 0.60;
+const ETA_HI: f64 = 0.97;
 
 pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
     let Some(cmp) = compared(paths, data)? else {
@@ -40,43 +51,64 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
         .filter(|p| p.0 <= wmax)
         .collect();
     let caption = format!(
-        "{}: motor operating points on {}'s efficiency map (yellow = 0.97, purple = 0.60)",
+        "{}: motor operating points on {}'s efficiency map",
         cmp.scenario, ra.vehicle
     );
-    Ok(Some(render!(
+    let keys = [
+        (label(ra), ra.vehicle.clone()),
+        (label(rb), rb.vehicle.clone()),
+    ];
+    let lk = looks(&keys);
+    let rows: Vec<(String, Sample)> = [ra, rb]
+        .iter()
+        .zip(&lk)
+        .map(|(r, l)| (run_label(data, r), Sample::Point(*l)))
+        .chain([("every 5th step".to_owned(), Sample::Heading)])
+        .collect();
+    // The map is drawn at 55 % strength under the points; the bar shows it so.
+    let shade = |eta: f64| {
+        let c = ramp((eta - ETA_LO) / (ETA_HI - ETA_LO));
+        let f = |x: u8| (0.55 * x as f64 + 0.45 * 255.0) as u8;
+        RGBColor(f(c.0), f(c.1), f(c.2))
+    };
+    let bar = ColourBar {
+        lo: ETA_LO,
+        hi: ETA_HI,
+        label: "motor efficiency",
+        colour: &shade,
+    };
+    let md = render!(
         dir,
         "operating_points",
-        (1000, 700),
+        (1000 + BAR_AREA + 260, 700),
         |root| {
-            let mut c = motor_map_axes(root, &caption, 0.0..wmax, -tpk..tpk)?;
+            let (map_area, right) = root.split_horizontally(1000);
+            let (bar_area, side) = right.split_horizontally(BAR_AREA);
+            let mut c = motor_map_axes(&map_area, &caption, 0.0..wmax, -tpk..tpk)?;
             let cells = map.cells().filter(|((w0, _), _, _)| *w0 < wmax);
             c.draw_series(cells.map(|((w0, w1), (t0, t1), eta)| {
-                let col = ramp((eta - 0.6) / 0.37);
-                Rectangle::new([(w0, t0), (w1.min(wmax), t1)], col.mix(0.55).filled())
+                Rectangle::new([(w0, t0), (w1.min(wmax), t1)], shade(eta).filled())
             }))
             .map_err(pe)?;
             for edge in [&upper, &lower] {
                 c.draw_series(LineSeries::new(edge.clone(), BLACK.stroke_width(2)))
                     .map_err(pe)?;
             }
-            for (s, colr, name) in [(a, BLUE, &ra.vehicle), (b, ORANGE, &rb.vehicle)] {
+            for (s, l) in [(a, lk[0]), (b, lk[1])] {
                 let pts: Vec<(f64, f64)> = s.cols["motor_speed_rad_s"]
                     .iter()
                     .zip(&s.cols["motor_torque_nm"])
                     .step_by(5)
                     .map(|(w, t)| (*w, *t))
                     .collect();
-                c.draw_series(pts.into_iter().map(|p| Circle::new(p, 2, colr.filled())))
-                    .map_err(pe)?
-                    .label(name.as_str())
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, colr.filled()));
+                let m = l.style.point();
+                markers(&mut c, pts, m, 3, l.colour)?;
             }
-            c.configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(pe)?;
-            Ok(())
+            colour_bar(&bar_area, &bar)?;
+            legend(&side, &rows)
         }
-    )?))
+    )?;
+    Ok(Some(format!(
+        "{md}Every 5th plant step of each run. Colour = strategy and preset, marker = vehicle; the map's efficiency is read off the colour bar; black lines: the torque envelope.\n\n"
+    )))
 }

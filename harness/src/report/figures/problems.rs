@@ -18,13 +18,23 @@ pub struct Selection {
     pub problems: Vec<Problem>,
     /// Optimizing strategies left out because they share too few problems.
     pub dropped: Vec<String>,
+    /// How many of `problems` each of `dropped` ran.
+    pub dropped_ran: Vec<usize>,
     /// Per strategy, (mean solve ms, Wh/km) on each of `problems`; infinite = failed.
     pub values: BTreeMap<String, Vec<(f64, f64)>>,
 }
 
+/// At least this many common problems make a profile worth its strategies:
+/// fewer and a curve is a handful of steps.
+pub const MIN_PROBLEMS: usize = 5;
+
 /// The profiled strategies and their common problems. Strategies ran on
-/// different subsets, so the one with fewest problems is dropped in turn and
-/// the set covering most (strategy, problem) pairs is kept (at least two strategies).
+/// different subsets, so they are dropped one at a time, each time the one whose
+/// removal leaves the most common problems (ties: the one with fewest runs).
+/// Of the sets met on the way (at least two strategies) the one with the most
+/// strategies on at least [`MIN_PROBLEMS`] problems is kept (ties: more
+/// problems); when none reaches that, the one covering most (strategy, problem)
+/// pairs.
 pub fn select(rows: &[RunRow]) -> Selection {
     let mut runs: BTreeMap<String, BTreeMap<Problem, (f64, f64)>> = BTreeMap::new();
     for r in rows.iter().filter(|r| optimizing(r)) {
@@ -44,24 +54,53 @@ pub fn select(rows: &[RunRow]) -> Selection {
         it.fold(first, |a, b| &a & &b)
     };
     let mut set: Vec<&String> = runs.keys().collect();
-    let mut best: (usize, Vec<&String>, BTreeSet<Problem>) = (0, vec![], BTreeSet::new());
+    let mut chain: Vec<(Vec<&String>, BTreeSet<Problem>)> = Vec::new();
     while set.len() >= 2 {
-        let c = common(&set);
-        if c.len() * set.len() > best.0 {
-            best = (c.len() * set.len(), set.clone(), c);
-        }
-        let fewest = set.iter().enumerate().min_by_key(|(_, s)| runs[**s].len());
-        set.remove(fewest.map_or(0, |x| x.0));
+        chain.push((set.clone(), common(&set)));
+        let without = |i: usize| {
+            let mut s = set.clone();
+            s.remove(i);
+            s
+        };
+        let drop = (0..set.len()).max_by_key(|&i| {
+            let left = if set.len() > 2 {
+                common(&without(i)).len()
+            } else {
+                0
+            };
+            (
+                left,
+                std::cmp::Reverse(runs[set[i]].len()),
+                std::cmp::Reverse(i),
+            )
+        });
+        set.remove(drop.unwrap_or(0));
     }
-    let (_, kept, problems) = best;
+    let enough = chain.iter().filter(|c| c.1.len() >= MIN_PROBLEMS);
+    let best = enough.max_by_key(|c| (c.0.len(), c.1.len())).or_else(|| {
+        chain
+            .iter()
+            .max_by_key(|c| (c.0.len() * c.1.len(), c.0.len()))
+    });
+    let (kept, problems) = best.cloned().unwrap_or_default();
     let problems: Vec<Problem> = problems.into_iter().collect();
     let values = kept
         .iter()
         .map(|s| ((*s).clone(), problems.iter().map(|p| runs[*s][p]).collect()))
         .collect();
+    let dropped: Vec<&String> = runs.keys().filter(|s| !kept.contains(s)).collect();
     Selection {
         strategies: kept.iter().map(|s| (*s).clone()).collect(),
-        dropped: runs.keys().filter(|s| !kept.contains(s)).cloned().collect(),
+        dropped_ran: dropped
+            .iter()
+            .map(|s| {
+                problems
+                    .iter()
+                    .filter(|p| runs[*s].contains_key(*p))
+                    .count()
+            })
+            .collect(),
+        dropped: dropped.into_iter().cloned().collect(),
         problems,
         values,
     }

@@ -1,5 +1,6 @@
 use super::*;
 use crate::report::test_rows::row;
+use crate::runner::RunRow;
 
 #[test]
 fn profile_uses_only_common_problems_and_leaves_out_follower_and_oracle() {
@@ -51,4 +52,48 @@ fn no_profile_without_two_optimizing_strategies() {
     ];
     let sel = select(&rows);
     assert!(sel.strategies.len() < 2);
+}
+
+/// The committed paper profile: dp-mpc and its own preset only (they ran the
+/// most problems), every other strategy "too few problems". Now as many
+/// strategies as share at least MIN_PROBLEMS problems are profiled.
+#[test]
+fn the_profile_keeps_the_most_strategies_that_share_enough_problems() {
+    let mut rows = Vec::new();
+    let mut with_preset = |r: RunRow, preset: &str| {
+        let mut r = r;
+        r.preset = preset.into();
+        rows.push(r);
+    };
+    for k in 1..=10 {
+        let sc = format!("s/{k}");
+        for v in ["one", "three"] {
+            with_preset(row("dp-mpc", &sc, v, 5.0, 150.0), "default");
+            with_preset(row("dp-mpc", &sc, v, 5.0, 152.0), "paper-fit");
+            if k <= 6 {
+                with_preset(row("nmpc", &sc, v, 10.0, 155.0), "default");
+            }
+        }
+        if k <= 6 {
+            with_preset(row("relaxed-nmpc", &sc, "three", 20.0, 149.0), "default");
+            with_preset(row("relaxed-nmpc", &sc, "eta93", 20.0, 140.0), "default");
+        }
+        if k <= 2 {
+            with_preset(row("miqp", &sc, "three", 1000.0, 148.0), "default");
+        }
+        // Never profiled: the follower, the oracle, and `dp` even unflagged.
+        with_preset(row("follower", &sc, "three", 0.001, 200.0), "default");
+        let mut dp = row("dp", &sc, "three", 1.0, 140.0);
+        dp.oracle = false;
+        with_preset(dp, "default");
+    }
+    let sel = select(&rows);
+    assert_eq!(
+        sel.strategies,
+        ["dp-mpc", "dp-mpc-paper-fit", "nmpc", "relaxed-nmpc"]
+    );
+    assert_eq!(sel.problems.len(), 6);
+    assert!(sel.problems.iter().all(|p| p.1 == "three"));
+    assert_eq!(sel.dropped, ["miqp"]);
+    assert_eq!(sel.dropped_ran, [2]);
 }

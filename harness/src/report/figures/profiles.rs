@@ -5,9 +5,11 @@
 use super::super::plot::{pe, render};
 use super::super::tables::label;
 use super::super::ReportData;
-use super::problems::{ratios, select};
+use super::legend::{legend, legend_height, Sample};
+use super::looks::looks;
+use super::problems::{ratios, select, MIN_PROBLEMS};
 use super::select::optimizing;
-use super::style::{legend, line, looks, Look};
+use super::style::{line, Look};
 use super::Figure;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -15,8 +17,12 @@ use plotters::prelude::*;
 use std::collections::BTreeSet;
 use std::path::Path;
 
-/// Round ticks for the log axis: 1, 2, 5 per decade.
+/// Round ticks for the log axis: 1, 2, 5 per decade (finer on a short axis).
 fn log_ticks(hi: f64) -> Vec<f64> {
+    if hi < 3.0 {
+        let fine = [1.0, 1.1, 1.2, 1.3, 1.5, 1.7, 2.0, 2.5, 3.0];
+        return fine.into_iter().filter(|t| *t <= hi).collect();
+    }
     let decades = 0..=(hi.log10().ceil() as i32);
     let all = decades.flat_map(|d| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(d)));
     all.filter(|t| *t <= hi).collect()
@@ -44,7 +50,7 @@ fn panel<DB, X>(
     x_desc: &str,
     x_fmt: fn(&f64) -> String,
     curves: Vec<Vec<(f64, f64)>>,
-    entries: &[(String, Look)],
+    looks: &[Look],
 ) -> anyhow::Result<()>
 where
     DB: DrawingBackend,
@@ -57,7 +63,7 @@ where
         .x_label_formatter(&x_fmt)
         .draw()
         .map_err(pe)?;
-    for (pts, (_, look)) in curves.into_iter().zip(entries) {
+    for (pts, look) in curves.into_iter().zip(looks) {
         line(&mut c, pts, *look)?;
     }
     Ok(())
@@ -78,17 +84,31 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
         let ran: Vec<String> = ran.into_iter().collect();
         anyhow::bail!("a profile needs two optimizing strategies (not `follower`, not an oracle) that ran the same problems; this experiment has {}.", ran.join(", "));
     }
+    // One line per strategy label over every profiled vehicle: the colour is the label's own.
     let keys: Vec<(String, String)> = sel
         .strategies
         .iter()
         .map(|s| (s.clone(), String::new()))
         .collect();
-    let entries: Vec<(String, Look)> = sel.strategies.iter().cloned().zip(looks(&keys).0).collect();
+    let look = looks(&keys);
+    let rows: Vec<(String, Sample)> = sel
+        .strategies
+        .iter()
+        .zip(&look)
+        .map(|(s, l)| (s.clone(), Sample::Line(*l)))
+        .collect();
+    let legend_w = 7 * rows
+        .iter()
+        .map(|r| r.0.chars().count() as u32)
+        .max()
+        .unwrap_or(1)
+        + 70;
+    let h = legend_height(rows.len()).max(520);
     let panels = [
         ("mean solve time", ratios(&sel, |x| x.0), true),
         ("energy (Wh/km)", ratios(&sel, |x| x.1), false),
     ];
-    let md = render!(dir, "performance_profiles", (1350, 520), |root| {
+    let md = render!(dir, "performance_profiles", (1130 + legend_w, h), |root| {
         let (plots, side) = root.split_horizontally(1130);
         for (area, (title, rs, log)) in plots.split_evenly((1, 2)).iter().zip(&panels) {
             let top = rs
@@ -97,8 +117,9 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
                 .copied()
                 .filter(|r| r.is_finite())
                 .fold(1.0, f64::max);
+            // The axis ends just past the worst finite ratio: the curves fill it.
             let hi = if *log {
-                (top * 1.5).max(10.0)
+                (top * 1.15).max(1.5)
             } else {
                 (top * 1.02).max(1.05)
             };
@@ -112,26 +133,32 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
                 let x = (1.0..hi).log_scale().with_key_points(log_ticks(hi));
                 let c = c.build_cartesian_2d(x, 0.0..1.05).map_err(pe)?;
                 let fmt = |x: &f64| format!("{x}");
-                panel(c, "ratio to the best, tau (log)", fmt, curves, &entries)?;
+                panel(c, "ratio to the best, tau (log)", fmt, curves, &look)?;
             } else {
                 // Round linear ticks: a log axis over ratios this close to 1 has none past 1.
                 let c = c.build_cartesian_2d(1.0..hi, 0.0..1.05).map_err(pe)?;
                 let fmt = |x: &f64| format!("{x:.2}");
-                panel(c, "ratio to the best, tau", fmt, curves, &entries)?;
+                panel(c, "ratio to the best, tau", fmt, curves, &look)?;
             }
         }
-        legend(&side, &entries)
+        legend(&side, &rows)
     })?;
     let dropped = if sel.dropped.is_empty() {
         String::new()
     } else {
+        let each: Vec<String> = sel
+            .dropped
+            .iter()
+            .zip(&sel.dropped_ran)
+            .map(|(s, n)| format!("{s} ({n} of them)"))
+            .collect();
         format!(
-            " Not profiled (they ran too few of these problems): {}.",
-            sel.dropped.join(", ")
+            " Not profiled, as they ran too few of these problems (the profile keeps the most strategies that share at least {MIN_PROBLEMS} problems, else the set covering most strategy-problem pairs): {}.",
+            each.join(", ")
         )
     };
     Ok(Some(format!(
-        "{md}A *problem* is one closed-loop drive (scenario, vehicle, seed) that every profiled strategy ran: {} here. On each, a strategy's ratio tau is its mean solve time per cycle (left) or its Wh/km (right) over the best profiled strategy's; a curve is the fraction of problems on which the strategy is within tau of the best (a failed run never is). Only optimizing strategies are profiled: the rule-based `follower` and oracle runs (`dp`) are not.{dropped}\n\n",
+        "{md}A *problem* is one closed-loop drive (scenario, vehicle, seed) that every profiled strategy ran: {} here. On each, a strategy's ratio tau is its mean solve time per cycle (left) or its Wh/km (right) over the best profiled strategy's; a curve is the fraction of problems on which the strategy is within tau of the best (a failed run never is). Only optimizing strategies are profiled: the rule-based `follower` and oracle runs (`dp`) never are. Colour = strategy and preset (the same in every figure).{dropped}\n\n",
         sel.problems.len()
     )))
 }

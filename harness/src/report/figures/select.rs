@@ -2,14 +2,12 @@
 //! multi-speed) and short labels come from the gear counts in
 //! `figure_inputs.json`, never from vehicle names.
 
-use super::super::plot::{BLUE, ORANGE, PALETTE};
 use super::super::tables::label;
 use super::super::ReportData;
 use crate::figure_inputs::{FigureInputs, VehicleFigure};
 use crate::registry::StrategyKind;
 use crate::runner::{Paths, RunRow};
 use crate::table::f64_col;
-use plotters::style::RGBColor;
 use std::collections::BTreeMap;
 
 /// The recorded figure inputs, or why a figure needing them cannot be drawn.
@@ -62,23 +60,50 @@ pub fn vehicle_label(data: &ReportData, name: &str) -> String {
     }
 }
 
-/// The paper's colours: blue for a multi-speed, orange for the single-speed.
-pub fn vehicle_colour(data: &ReportData, name: &str) -> RGBColor {
-    match gears(data, name) {
-        Some(1) => ORANGE,
-        Some(_) => BLUE,
-        None => PALETTE[2],
-    }
-}
-
 pub fn run_label(data: &ReportData, r: &RunRow) -> String {
     format!("{}/{}", label(r), vehicle_label(data, &r.vehicle))
 }
 
 /// A run of a strategy that optimizes on predictions: not the rule-based
-/// follower, not an oracle bound (`dp`).
+/// follower, not an oracle bound (`dp` is one whatever its row's flag says).
 pub fn optimizing(r: &RunRow) -> bool {
-    !r.oracle && StrategyKind::from_name(&r.strategy).is_some_and(StrategyKind::optimizes)
+    let kind = StrategyKind::from_name(&r.strategy);
+    !r.oracle && kind != Some(StrategyKind::Dp) && kind.is_some_and(StrategyKind::optimizes)
+}
+
+/// (cycles stopped at their time limit, all cycles) of runs, from their
+/// recorded statuses (`optimal=12;time-limit=3`).
+pub fn time_limited<'a>(rs: impl IntoIterator<Item = &'a RunRow>) -> (u64, u64) {
+    let mut out = (0, 0);
+    for r in rs {
+        for part in r.metrics.statuses.split(';') {
+            let Some((status, n)) = part.split_once('=') else {
+                continue;
+            };
+            let n: u64 = n.trim().parse().unwrap_or(0);
+            out.1 += n;
+            if status.trim() == "time-limit" {
+                out.0 += n;
+            }
+        }
+    }
+    out
+}
+
+/// ", 95 % time-limited" for runs with time-limited cycles, else "".
+pub fn time_limit_note<'a>(rs: impl IntoIterator<Item = &'a RunRow>) -> String {
+    match time_limited(rs) {
+        (0, _) | (_, 0) => String::new(),
+        (tl, all) => {
+            let pct = 100.0 * tl as f64 / all as f64;
+            let pct = if pct < 1.0 {
+                "<1".into()
+            } else {
+                format!("{pct:.0}")
+            };
+            format!(", {pct} % of cycles time-limited")
+        }
+    }
 }
 
 /// The pair of runs the paper compares on `scenario`: an eco strategy on a

@@ -1,73 +1,58 @@
 //! Solve time per cycle of the optimizing strategies (empirical CDF, log time),
-//! the loop's budget marked. The follower (microseconds, rule-based) and oracle
-//! runs (`dp`, solved offline) are left out: they are not real-time solves.
+//! the loop's budget marked in neutral grey. The follower (microseconds,
+//! rule-based) and oracle runs (`dp`, solved offline) are left out: they are
+//! not real-time solves. Colour = strategy, line style = vehicle; a sweep's many
+//! variants of one vehicle are pooled into one line per strategy and base vehicle.
 
 use super::super::plot::{pe, render};
-use super::super::tables::label;
 use super::super::ReportData;
-use super::select::{optimizing, vehicle_label};
-use super::style::{legend, line, looks};
+use super::cdf_series::{coinciding, series, Series};
+use super::legend::{legend, legend_height, Sample};
+use super::looks::looks;
+use super::style::line;
 use super::Figure;
-use crate::runner::RunRow;
-use crate::table::{f64_col, str_col};
 use plotters::prelude::*;
-use std::collections::BTreeMap;
 use std::path::Path;
 
 /// A series whose fastest cycle is above this fraction of the budget ran every
 /// cycle to its time limit.
 const AT_BUDGET: f64 = 0.95;
 
-/// Solve times [ms] per (strategy, vehicle label), from the cycles table.
-fn solve_times(data: &ReportData) -> BTreeMap<(String, String), Vec<f64>> {
-    let mut out: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
-    let Some(c) = &data.cycles else { return out };
-    let (Ok(keys), Ok(solve)) = (str_col(c, "key"), f64_col(c, "solve_s")) else {
-        return out;
-    };
-    let by_key: BTreeMap<&str, &RunRow> = data
-        .rows
-        .iter()
-        .filter(|r| optimizing(r))
-        .map(|r| (r.key.as_str(), r))
-        .collect();
-    for (k, t) in keys.iter().zip(solve) {
-        if let Some(r) = by_key.get(k.as_str()) {
-            let series = (label(r), vehicle_label(data, &r.vehicle));
-            out.entry(series).or_default().push(t * 1e3);
-        }
-    }
-    for v in out.values_mut() {
-        v.sort_by(f64::total_cmp);
-    }
-    out
-}
-
 pub fn draw(data: &ReportData, dir: &Path) -> Figure {
-    let st = solve_times(data);
+    let (st, pooled) = series(data);
     if st.is_empty() {
         return Ok(None);
     }
     let budget_ms = data.loop_settings.as_ref().map(|l| l.budget_s * 1e3);
     let lo = st
-        .values()
-        .flat_map(|v| v.first())
+        .iter()
+        .flat_map(|s| s.times.first())
         .fold(f64::INFINITY, |a, b| a.min(*b))
         .max(1e-3);
     let hi = st
-        .values()
-        .flat_map(|v| v.last())
+        .iter()
+        .flat_map(|s| s.times.last())
         .fold(budget_ms.unwrap_or(0.0) * 1.5, |a, b| a.max(*b))
         .max(lo * 10.0);
-    let keys: Vec<(String, String)> = st.keys().cloned().collect();
-    let (look, grid) = looks(&keys);
-    let entries: Vec<(String, _)> = keys
+    let keys: Vec<(String, String)> = st
+        .iter()
+        .map(|s| (s.label.clone(), s.vehicle.clone()))
+        .collect();
+    let look = looks(&keys);
+    let rows: Vec<(String, Sample)> = st
         .iter()
         .zip(&look)
-        .map(|((s, v), l)| (format!("{s}/{v}"), *l))
+        .map(|(s, l)| (s.legend(), Sample::Line(*l)))
         .collect();
-    let md = render!(dir, "solve_time_cdf", (1150, 560), |root| {
-        let (plot, side) = root.split_horizontally(880);
+    let legend_w = 7 * rows
+        .iter()
+        .map(|r| r.0.chars().count() as u32)
+        .max()
+        .unwrap_or(1)
+        + 60;
+    let h = legend_height(rows.len()).max(560);
+    let md = render!(dir, "solve_time_cdf", (900 + legend_w, h), |root| {
+        let (plot, side) = root.split_horizontally(900);
         let mut c = ChartBuilder::on(&plot)
             .caption("Solve time per MPC cycle", ("sans-serif", 20))
             .margin(15)
@@ -80,51 +65,52 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
             .y_desc("fraction of cycles")
             .draw()
             .map_err(pe)?;
-        for (v, l) in st.values().zip(&look) {
-            let n = v.len() as f64;
-            let pts = v
+        for (s, l) in st.iter().zip(&look) {
+            let n = s.times.len() as f64;
+            let pts = s
+                .times
                 .iter()
                 .enumerate()
-                .map(|(k, t)| (t.max(lo), (k + 1) as f64 / n))
-                .collect();
-            line(&mut c, pts, *l)?;
+                .map(|(k, t)| (t.max(lo), (k + 1) as f64 / n));
+            line(&mut c, pts.collect(), *l)?;
         }
         // Neutral and drawn last, thin, so it names no strategy and hides none
         // of the time-limited ones that end on it (the caption lists those).
         if let Some(b) = budget_ms {
-            c.draw_series(DashedLineSeries::new(
-                vec![(b, 0.0), (b, 1.0)],
-                3,
-                6,
-                BLACK.mix(0.6).stroke_width(1),
-            ))
-            .map_err(pe)?;
+            let grey = RGBColor(110, 110, 110).stroke_width(1);
+            c.draw_series(DashedLineSeries::new(vec![(b, 0.0), (b, 1.0)], 3, 6, grey))
+                .map_err(pe)?;
         }
-        legend(&side, &entries)
+        legend(&side, &rows)
     })?;
-    let reading = if grid {
-        " Colour = strategy, line style = vehicle."
-    } else {
-        ""
+    let at_budget = |s: &Series| {
+        budget_ms.is_some_and(|b| s.times.first().is_some_and(|&t| t >= AT_BUDGET * b))
     };
     let budget = budget_ms.map_or(String::new(), |b| {
-        let on_budget: Vec<&str> = entries
-            .iter()
-            .zip(st.values())
-            .filter(|(_, v)| v.first().is_some_and(|&t| t >= AT_BUDGET * b))
-            .map(|((name, _), _)| name.as_str())
-            .collect();
-        let hidden = if on_budget.len() > 1 {
-            format!(
-                " Every cycle of {} ends at the budget: their lines lie on top of each other there (solve-time table).",
-                on_budget.join(", ")
-            )
+        let on: Vec<String> = st.iter().filter(|s| at_budget(s)).map(Series::name).collect();
+        let hidden = if on.len() > 1 {
+            format!(" Every cycle of {} ends at the budget: their lines lie on top of each other there (solve-time table).", on.join(", "))
         } else {
             String::new()
         };
         format!(" The thin grey dashed line is the loop's {b:.0} ms budget.{hidden}")
     });
+    let same: Vec<String> = coinciding(&st)
+        .into_iter()
+        .filter(|(a, b)| !(at_budget(&st[*a]) && at_budget(&st[*b])))
+        .map(|(a, b)| format!("{} and {}", st[a].name(), st[b].name()))
+        .collect();
+    let same = if same.is_empty() {
+        String::new()
+    } else {
+        format!(" Nearly the same distribution (every decile within 3 %), so one line covers the other: {}.", same.join("; "))
+    };
+    let pooled = if pooled {
+        " The experiment sweeps vehicle variants: each line pools a strategy's variants of one base vehicle (how many in brackets; per-variant times in the solve-time table)."
+    } else {
+        ""
+    };
     Ok(Some(format!(
-        "{md}Cycles of the optimizing strategies only: the rule-based `follower` (microseconds) and oracle runs (`dp`, solved offline on the true lead) are left out.{reading}{budget}\n\n"
+        "{md}Cycles of the optimizing strategies only: the rule-based `follower` (microseconds) and oracle runs (`dp`, solved offline on the true lead) are left out. Colour = strategy and preset (the same in every figure), line style = vehicle; the legend gives each line's runs and, for strategies stopped at their time limit, the share of cycles that were.{pooled}{budget}{same}\n\n"
     )))
 }
