@@ -83,33 +83,48 @@ fn the_stamp_is_read_as_report_writes_it() {
 #[test]
 fn every_committed_report_comes_from_a_clean_ancestor_commit() {
     let root = repo();
-    if !root.join(".git").exists() {
-        // A source tarball has no history to check against (CI runs in a clone).
-        eprintln!("not a git checkout: committed reports not checked");
-        return;
+    // The stamps are read from the files themselves, so a tree without git
+    // history (a source tarball) still has its dirty stamps checked; whether a
+    // stamped commit is an ancestor needs the full history, which a clone has
+    // and a shallow clone or a tarball does not.
+    let full_history = root.join(".git").exists()
+        && String::from_utf8_lossy(&git(&["rev-parse", "--is-shallow-repository"]).stdout).trim()
+            == "false";
+    if !full_history {
+        eprintln!("no full git history here: stamps checked for uncommitted changes only");
     }
-    let shallow = git(&["rev-parse", "--is-shallow-repository"]);
-    assert!(
-        String::from_utf8_lossy(&shallow.stdout).trim() != "true",
-        "a shallow clone cannot tell ancestors: `git fetch --unshallow` first"
-    );
-    let tracked = git(&["ls-files", "reports"]);
     let mut checked = 0;
     let mut found = Vec::new();
-    for rel in String::from_utf8_lossy(&tracked.stdout).lines() {
-        let path = root.join(rel);
-        if Path::new(rel).extension().is_none_or(|e| e != "md") {
-            continue;
-        }
+    for path in report_files(&root.join("reports")) {
+        let rel = path.strip_prefix(&root).unwrap().display().to_string();
         let Some(s) = stamp(&std::fs::read_to_string(&path).unwrap()) else {
             continue;
         };
-        let ancestor = git(&["merge-base", "--is-ancestor", &s.commit, "HEAD"])
-            .status
-            .success();
-        found.extend(problems(rel, &s, ancestor));
+        let ancestor = !full_history
+            || git(&["merge-base", "--is-ancestor", &s.commit, "HEAD"])
+                .status
+                .success();
+        found.extend(problems(&rel, &s, ancestor));
         checked += 1;
     }
     assert!(checked > 0, "no stamped report under reports/");
     assert!(found.is_empty(), "stale reports:\n{}", found.join("\n"));
+}
+
+/// Every Markdown file under `dir`, in a stable order.
+fn report_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                todo.push(p);
+            } else if p.extension().is_some_and(|x| x == "md") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
 }
