@@ -1,7 +1,9 @@
-//! The ecoshift harness: closed-loop simulation, experiment runner, results tables,
+//! The ecoshift harness: runs of the closed loop, experiment runner, results tables,
 //! reports and the command line.
 //!
-//! * [`sim`]: the closed loop (observe, predict, plan, apply on the plant).
+//! * [`sim`]: the experiment's `[loop]` settings and the harness's observer of the
+//!   one closed loop, which lives in [`ecoshift_models::closed_loop`] (plan check
+//!   and IDM fallback, safety filter, recorded steps and cycles).
 //! * [`metrics`]: per-run energy, safety, comfort and solve-time statistics.
 //! * [`registry`]: strategy and predictor names to implementations.
 //! * [`experiment`], [`runner`]: experiments as data, resumable parallel runs;

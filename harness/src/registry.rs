@@ -1,12 +1,12 @@
 //! Names to implementations: which strategies and predictors the harness can run.
 //!
 //! Strategies and predictors are chosen through these enums (by their kebab-case
-//! names in experiment files and on the command line); every test that should hold
-//! for all strategies iterates over [`StrategyKind::all`] (or, for one test per
-//! strategy, uses `every_strategy!` in `tests/lib.rs`, which the compiler checks
-//! against this enum). What the harness needs to know of a strategy (its name,
-//! whether it optimizes, its cost for shard planning, how to build it) is one
-//! exhaustive `match` here per property.
+//! names in experiment files and on the command line). Tests over all strategies
+//! iterate over [`StrategyKind::all`] (`tests/loop_grid.rs`) or, for one test per
+//! strategy, use `every_strategy!` in `tests/lib.rs`, which the compiler checks
+//! against this enum (`tests/closed_loop.rs`). What the harness needs to know of
+//! a strategy (its name, whether it optimizes, its cost for shard planning, how
+//! to build it) is one exhaustive `match` here per property.
 
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::prediction::Predictor;

@@ -1,10 +1,11 @@
 //! The strategy interface: given the ego state and the predicted lead, return a plan.
 //!
-//! The harness (not the strategy) owns the closed loop and the clock: it calls
-//! [`Strategy::prepare`] (timed as *build*) and then [`Strategy::plan`] (timed as
-//! *solve*) once per control cycle, applies the first control period of the plan
-//! on the plant, and records the outcome. A solve that fails is a status inside
-//! the plan, never a panic or an `Err`.
+//! The closed loop ([`crate::closed_loop`], not the strategy) owns the clock: it
+//! calls [`Strategy::prepare`] (timed as *build*) and then [`Strategy::plan`]
+//! (timed as *solve*) once per control cycle and applies the first control period
+//! of the plan on the plant; its observer (the harness's run) records the
+//! outcome. A solve that fails is a status inside the plan, never a panic or an
+//! `Err`.
 
 use crate::plant::EgoState;
 use crate::prediction::{LeadPrediction, SignalObs};

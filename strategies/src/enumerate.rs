@@ -6,10 +6,11 @@
 //! by their bounds ([`crate::mpc::Layout::gear_restriction`]; steps where the
 //! gear is inadmissible stay free), and the rest — the SOS2 sets of v² and of the
 //! regeneration cutoff — is solved **exactly** by the existing branch-and-bound
-//! ([`crate::bnb`]) over one Clarabel backend built once per cycle (bound-only
-//! updates). That costs a small B&B tree per schedule (typically a dive plus a
-//! few nodes, since with the gear fixed the SOS2 relaxation is tight except near
-//! the cutoff), instead of one QP per schedule if the sets were relaxed.
+//! ([`crate::bnb`]) over one relaxation backend built once per cycle (Clarabel
+//! by default, `mpc.relaxation_backend`; bound-only updates). That costs a small
+//! B&B tree per schedule (typically a dive plus a few nodes, since with the gear
+//! fixed the SOS2 relaxation is tight except near the cutoff), instead of one QP
+//! per schedule if the sets were relaxed.
 //!
 //! Pruning: before a schedule's B&B, its root relaxation bound (one QP) is
 //! compared with the incumbent; a schedule whose bound is not below it is

@@ -4,8 +4,10 @@
 //!
 //! * [`milp`]: the sparse mixed-integer problem representation (bounds,
 //!   integrality, linear rows, convex quadratic objective, SOS1/SOS2 sets).
-//! * [`qp`]: convex QP backends (Clarabel, OSQP) behind one trait, safe dual bounds.
-//! * [`bnb`]: branch-and-bound over QP relaxations (Clarabel backend).
+//! * [`qp`]: convex QP backends (Clarabel, OSQP, `pdas`) behind one trait, safe
+//!   dual bounds.
+//! * [`bnb`]: branch-and-bound over QP relaxations (Clarabel directly by default,
+//!   or any [`qp`] backend).
 //! * [`mpc`]: the paper's MPC problem builder and its settings and formulations.
 //! * [`miqp`]: the `miqp` strategy (the paper's MIQP solved exactly).
 //! * [`follower`]: the non-eco reference (IDM + conventional shift schedule).

@@ -1,4 +1,6 @@
-//! What the tests of every crate share, so a fixture is written once.
+//! Fixtures shared by the strategies' integration tests and examples and by the
+//! workspace tests (`tests/`), so a fixture is written once there. `models` and
+//! `prediction` cannot use it (it depends on `strategies`) and keep their own.
 //!
 //! * [`repo`], [`vehicle`], [`scenario`]: the committed inputs.
 //! * [`Situation`]: the standard control cycle of the tests: the ego a given

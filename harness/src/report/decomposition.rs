@@ -12,7 +12,7 @@
 //! Every step is taken over the scenarios the controller ran (miqp: two), so a
 //! row's steps sum to its own gap. `dp-mpc` itself has no model or solver step.
 
-use super::tables::wh_per_km;
+use super::tables::{label, wh_per_km};
 use super::ReportData;
 use crate::runner::RunRow;
 use anyhow::Result;
@@ -42,14 +42,6 @@ pub struct Split {
     pub model: Option<f64>,
     pub solver: Option<f64>,
     pub total: f64,
-}
-
-fn label(r: &RunRow) -> String {
-    if r.preset == "default" {
-        r.strategy.clone()
-    } else {
-        format!("{}-{}", r.strategy, r.preset)
-    }
 }
 
 /// Every controller's split; empty when the experiment lacks the references.

@@ -5,13 +5,16 @@
 //! Rows are read from sweep variants: the motor map is the `motor=<label>` part of
 //! the variant name (`as-file` without one), the efficiency is the row's
 //! `transmission.efficiency` override. The reference of a multi-speed strategy is
-//! the same strategy on the single-speed with the same map, except `miqp`, which
-//! is compared with the single-speed `nmpc` (the paper's comparison). Only
-//! scenarios both ran are compared.
+//! the same strategy on the single-speed with the same map, except `miqp` and
+//! `relaxed-nmpc`, which are compared with the single-speed `nmpc` (the paper's
+//! comparison; `relaxed-nmpc` on one ratio is `nmpc`). A variant's other swept
+//! settings (e.g. `mass=1848`) make their own curve; a point labelled
+//! [`AS_FILE`] is the vehicle file's own value and is left out of curve names.
+//! Only scenarios both ran are compared.
 
 use super::breakeven::break_even;
 use super::figures::sensitivity_fig::Line;
-use super::tables::wh_per_km;
+use super::tables::{label, wh_per_km};
 use super::ReportData;
 use super::SINGLE_SPEED;
 use crate::runner::RunRow;
@@ -120,14 +123,6 @@ pub fn curves(data: &ReportData) -> Curves {
         v.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
     out
-}
-
-fn label(r: &RunRow) -> String {
-    if r.preset == "default" {
-        r.strategy.clone()
-    } else {
-        format!("{}-{}", r.strategy, r.preset)
-    }
 }
 
 /// The markdown section with tables and one figure per suite; None without sweeps.

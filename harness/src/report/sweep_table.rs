@@ -3,19 +3,12 @@
 //! against the base vehicle's first variant on the same scenarios (e.g. the
 //! shift-model ablation: `shift=0s` vs `shift=0.5s`).
 
+use super::tables::label;
 use super::tables::wh_per_km;
 use super::ReportData;
 use crate::runner::RunRow;
 use std::collections::BTreeMap;
 use std::fmt::Write;
-
-fn label(r: &RunRow) -> String {
-    if r.preset == "default" {
-        r.strategy.clone()
-    } else {
-        format!("{}-{}", r.strategy, r.preset)
-    }
-}
 
 /// Markdown, or None when no row comes from a sweep variant.
 pub fn section(data: &ReportData) -> Option<String> {

@@ -11,7 +11,8 @@
 //! as an intervention. A stop line the ego can no longer stop before is driven
 //! through rather than braked into.
 //!
-//! It reads only measurements ([`observe::preceding`]: noise and outages
+//! It reads only measurements
+//! ([`ecoshift_models::scenario::observe::preceding`]: noise and outages
 //! included): during an outage the last measurement is extrapolated with the lead
 //! braking at the worst-case rate since it was taken, which is safe without
 //! knowing anything newer. Regeneration is not counted on (it is cut at low speed

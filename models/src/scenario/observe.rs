@@ -1,7 +1,7 @@
 //! What the ego can measure at time t, built from a scenario's ground truth.
 //!
 //! Only the present is read: the ego's own position, the immediate preceding
-//! vehicle (on-board sensors, if within `sensor_range_m`), connected vehicles ahead
+//! vehicle (on-board sensors, if within [`SENSOR_RANGE_M`]), connected vehicles ahead
 //! within the V2X range, and SPaT of signals ahead within V2X range. The scenario's
 //! declared [`super::perturb::Perturbations`] then degrade the measurements (noise,
 //! sensor outages, V2X dropouts), as functions of the seed and `t` only.

@@ -2,8 +2,8 @@
 //!
 //! * [`relax`]: the relaxation backend trait and the Clarabel backend (built once,
 //!   bounds updated per node).
-//! * [`relax_qp`]: the same over any [`crate::qp`] backend (OSQP), with safe
-//!   dual bounds.
+//! * [`relax_qp`]: the same over any [`crate::qp`] backend (OSQP, `pdas`), with
+//!   safe dual bounds.
 //! * [`branch`]: which set or variable to branch on, and how to split it.
 //! * [`tree`]: the search (depth-first until the first incumbent, then best
 //!   bound), diving heuristics for incumbents, pruning, gap and time limits.

@@ -5,8 +5,8 @@
 //! * [`builder`]: plan input → sparse MIQP ([`crate::milp::Problem`]).
 //! * [`layout`]: where each quantity lives; gear-schedule restrictions.
 //! * [`solve`]: one cycle's solve by branch-and-bound, with warm starts.
-//! * [`seeds`]: incumbent seeds (the `dp-mpc` paper-fit gear schedule, gear
-//!   polishing).
+//! * [`seeds`]: incumbent seeds (the `dp-mpc` paper-fit and `relaxed-nmpc` gear
+//!   schedules, gear polishing).
 //! * [`solution`]: plan extraction, McCormick gap, slack statistics, fallback.
 //! * [`shifting`]: shift penalty and minimum dwell (rows added to a built problem),
 //!   with [`shift_memory`] (the gear commanded and the last change, across cycles).

@@ -10,7 +10,8 @@
 //! the nearest PSD matrix per block ([`super::psd`]). Then a backtracking line
 //! search on the ℓ1 merit φ(x) = f(x) + ρ·viol(x), ρ ≥ 1.1‖y‖∞ (never decreased).
 //! The step QPs of one solve share a sparsity pattern, so a backend that takes
-//! new values in place (`pdas`) is set up once per solve.
+//! new values in place (`pdas`) is set up once per solve, or once per run when
+//! the caller keeps it across cycles ([`solve_reusing`]).
 //!
 //! Convergence tests (stated), at iterate x with QP step p and multipliers y;
 //! either ends the solve:

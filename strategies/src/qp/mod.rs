@@ -1,5 +1,8 @@
-//! Convex QP backends behind one trait, so every QP a strategy solves (SQP
-//! subproblems, branch-and-bound relaxations) can be solved by Clarabel or OSQP.
+//! Convex QP backends behind one trait: Clarabel, OSQP and [`pdas`]. The SQP's
+//! step QPs always go through it (default `pdas`); branch-and-bound relaxations
+//! go through it only with `relaxation_backend = "osqp"` / `"pdas"`
+//! (`crate::bnb::QpRelaxation`), by default Clarabel directly
+//! (`crate::bnb::ClarabelBackend`).
 //!
 //!   minimize ½ xᵀPx + qᵀx   s.t.  l ≤ Ax ≤ u
 //!
@@ -13,7 +16,8 @@
 //! Multipliers follow OSQP's convention: `y_i > 0` when the upper side of row i is
 //! active, `< 0` for the lower side, so that `Px + q + Aᵀy = 0` at a solution.
 //!
-//! One [`TolerancePreset`] maps onto each backend's own settings:
+//! One [`TolerancePreset`] maps onto each backend's own settings (`pdas` takes
+//! the Clarabel column):
 //!
 //! | preset    | Clarabel `tol_gap_abs/rel`, `tol_feas` | OSQP `eps_abs`, `eps_rel` (+ polish) |
 //! |-----------|----------------------------------------|---------------------------------------|
