@@ -133,7 +133,7 @@ pub fn section(data: &ReportData, dir: &Path) -> Result<Option<String>> {
     }
     let mut md =
         String::from("## Gearbox-efficiency sensitivity (when does a three-speed pay?)\n\n");
-    md.push_str("Three-speed battery energy relative to the single-speed with the same motor map, distance-weighted over the runs both made, against the three-speed's gearbox efficiency (the single-speed keeps the paper's 0.93). `dp` is compared with `dp` on the single-speed (the bound against the bound); `miqp` with the single-speed `nmpc` (the paper's comparison). Negative = the three-speed uses less energy. Break-even: linear interpolation between the two bracketing sweep points.\n\n");
+    md.push_str("Three-speed battery energy relative to the single-speed with the same motor map, distance-weighted over the runs both made, against the three-speed's gearbox efficiency (the single-speed keeps the paper's 0.93). Each strategy is compared with itself on the single-speed (`dp` with `dp`: the bound against the bound), except `miqp` and `relaxed-nmpc`, compared with the single-speed `nmpc` (the paper's comparison; on one ratio relaxed-nmpc is nmpc). A setting after the map (`mass=1848`, `shift=0.5s`) is a three-speed variant that changes that one thing; its reference is the same single-speed. Negative = the three-speed uses less energy. Break-even: linear interpolation between the two bracketing sweep points.\n\n");
     md.push_str("| suite | motor map | strategy (vs reference) | runs per point | break-even efficiency | bracketing points |\n|---|---|---|---:|---:|---|\n");
     for ((suite, map, strat), pts) in &c {
         let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1)).collect();
