@@ -8,6 +8,17 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+/// The y label of a horizontal bar chart whose rows, bottom to top, are
+/// `names`: the name at a row's centre, nothing between rows.
+pub fn row_name(names: &[String], y: f64) -> String {
+    let on_row = (y - y.round()).abs() < 1e-6;
+    names
+        .get(y.round() as usize)
+        .filter(|_| on_row)
+        .cloned()
+        .unwrap_or_default()
+}
+
 /// The filled part and the outline of a bar in `look`.
 fn styles(look: Look) -> (ShapeStyle, ShapeStyle) {
     let c = look.colour;

@@ -5,6 +5,7 @@
 
 use super::super::decomposition::Split;
 use super::super::plot::{pe, render, PALETTE};
+use super::bars::row_name;
 use super::legend::{legend, legend_height, Sample};
 use super::style::{Look, Style};
 use anyhow::Result;
@@ -44,12 +45,8 @@ pub fn draw(rows: &[Split], dir: &Path) -> Result<String> {
         .iter()
         .map(|s| format!("{} / {} / {}", s.suite, s.vehicle, s.controller))
         .collect();
-    let ends = rows.iter().flat_map(|s| {
-        segments(s)
-            .into_iter()
-            .flat_map(|(_, a, b)| [a, b])
-            .collect::<Vec<_>>()
-    });
+    let segs: Vec<Vec<(usize, f64, f64)>> = rows.iter().map(segments).collect();
+    let ends = segs.iter().flatten().flat_map(|&(_, a, b)| [a, b]);
     let (lo, hi) = ends.fold((0.0f64, 1.0f64), |(l, h), x| (l.min(x), h.max(x)));
     let span = hi - lo;
     let (lo, hi) = (lo - 0.05 * span, hi + 0.25 * span);
@@ -88,14 +85,7 @@ pub fn draw(rows: &[Split], dir: &Path) -> Result<String> {
             .disable_y_mesh()
             .y_labels(n)
             .y_label_style(("sans-serif", 12))
-            .y_label_formatter(&|y| {
-                let on_row = (y - y.round()).abs() < 1e-6;
-                labels
-                    .get(y.round() as usize)
-                    .filter(|_| on_row)
-                    .cloned()
-                    .unwrap_or_default()
-            })
+            .y_label_formatter(&|y| row_name(&labels, *y))
             .x_desc("Wh/km above dp (0 = the full-trip optimum)")
             .draw()
             .map_err(pe)?;
@@ -103,9 +93,9 @@ pub fn draw(rows: &[Split], dir: &Path) -> Result<String> {
             .into_font()
             .color(&BLACK)
             .pos(Pos::new(HPos::Left, VPos::Center));
-        for (i, s) in rows.iter().enumerate() {
+        for (i, (s, seg)) in rows.iter().zip(&segs).enumerate() {
             let y = (n - 1 - i) as f64;
-            for (k, a, b) in segments(s) {
+            for &(k, a, b) in seg {
                 let (x0, x1) = (a.min(b), a.max(b));
                 c.draw_series([Rectangle::new(
                     [(x0, y - 0.35), (x1, y + 0.35)],
@@ -118,10 +108,7 @@ pub fn draw(rows: &[Split], dir: &Path) -> Result<String> {
                 BLACK.stroke_width(2),
             )])
             .map_err(pe)?;
-            let right = segments(s)
-                .iter()
-                .flat_map(|(_, a, b)| [*a, *b])
-                .fold(0.0, f64::max);
+            let right = seg.iter().flat_map(|&(_, a, b)| [a, b]).fold(0.0, f64::max);
             let text = format!(
                 "{:+.1} ({:+.1} %, {} runs)",
                 s.total,

@@ -6,8 +6,8 @@
 use super::super::plot::{pe, render};
 use super::super::tables::{label, wh_per_km};
 use super::super::ReportData;
-use super::bars::bar;
-use super::legend::{legend, legend_height, Sample};
+use super::bars::{bar, row_name};
+use super::legend::{legend, legend_height, legend_width, Sample};
 use super::looks::{looks, slots};
 use super::select::{run_label, time_limit_note};
 use super::style::{Look, Style};
@@ -118,7 +118,7 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
         .max()
         .unwrap_or(1);
     let label_area = 7 * longest + 16;
-    let legend_w = 7 * rows.iter().map(|r| chars(&r.0)).max().unwrap_or(1) + 70;
+    let legend_w = legend_width(&rows, 70);
     let heights: Vec<u32> = suites.iter().map(|s| 24 * s.1.len() as u32 + 80).collect();
     let h = heights.iter().sum::<u32>().max(legend_height(rows.len()));
     let w = 1000 + label_area + legend_w;
@@ -142,14 +142,7 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
                 .disable_y_mesh()
                 .y_labels(n)
                 .y_label_style(("sans-serif", 12))
-                .y_label_formatter(&|y| {
-                    let on_row = (y - y.round()).abs() < 1e-6;
-                    names
-                        .get(y.round() as usize)
-                        .filter(|_| on_row)
-                        .cloned()
-                        .unwrap_or_default()
-                })
+                .y_label_formatter(&|y| row_name(&names, *y))
                 .x_desc("Wh/km")
                 .draw()
                 .map_err(pe)?;

@@ -23,6 +23,17 @@ pub fn legend_height(rows: usize) -> u32 {
     40 + 20 * rows as u32
 }
 
+/// Pixels a legend needs in width: its longest name at ~7 px a character plus
+/// `pad` for the sample and the margins.
+pub fn legend_width(rows: &[(String, Sample)], pad: u32) -> u32 {
+    7 * rows
+        .iter()
+        .map(|r| r.0.chars().count() as u32)
+        .max()
+        .unwrap_or(1)
+        + pad
+}
+
 /// A legend in its own area (beside the chart): a sample and a name per row.
 pub fn legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,

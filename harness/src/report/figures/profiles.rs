@@ -5,7 +5,7 @@
 use super::super::plot::{pe, render};
 use super::super::tables::label;
 use super::super::ReportData;
-use super::legend::{legend, legend_height, Sample};
+use super::legend::{legend, legend_height, legend_width, Sample};
 use super::looks::looks;
 use super::problems::{ratios, select, MIN_PROBLEMS};
 use super::select::optimizing;
@@ -97,12 +97,7 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
         .zip(&look)
         .map(|(s, l)| (s.clone(), Sample::Line(*l)))
         .collect();
-    let legend_w = 7 * rows
-        .iter()
-        .map(|r| r.0.chars().count() as u32)
-        .max()
-        .unwrap_or(1)
-        + 70;
+    let legend_w = legend_width(&rows, 70);
     let h = legend_height(rows.len()).max(520);
     let panels = [
         ("mean solve time", ratios(&sel, |x| x.0), true),

@@ -8,7 +8,7 @@
 use super::super::breakeven::{break_even, BreakEven};
 use super::super::plot::{pe, render};
 use super::labels::label_levels;
-use super::legend::{legend, legend_height, Sample};
+use super::legend::{legend, legend_height, legend_width, Sample};
 use super::looks::looks;
 use super::style::{line, markers, Look};
 use anyhow::Result;
@@ -69,12 +69,7 @@ pub fn draw(suite: &str, lines: &[Line<'_>], dir: &Path) -> Result<String> {
         })
         .collect();
     let levels = label_levels(&spans);
-    let legend_w = 7 * rows
-        .iter()
-        .map(|r| r.0.chars().count() as u32)
-        .max()
-        .unwrap_or(1)
-        + 70;
+    let legend_w = legend_width(&rows, 70);
     let h = legend_height(rows.len()).max(650);
     let name = format!("sensitivity_{suite}");
     render!(dir, name, (PLOT_W + legend_w, h), |root| {

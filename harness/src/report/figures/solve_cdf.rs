@@ -7,7 +7,7 @@
 use super::super::plot::{pe, render};
 use super::super::ReportData;
 use super::cdf_series::{coinciding, series, Series};
-use super::legend::{legend, legend_height, Sample};
+use super::legend::{legend, legend_height, legend_width, Sample};
 use super::looks::looks;
 use super::style::line;
 use super::Figure;
@@ -44,12 +44,7 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
         .zip(&look)
         .map(|(s, l)| (s.legend(), Sample::Line(*l)))
         .collect();
-    let legend_w = 7 * rows
-        .iter()
-        .map(|r| r.0.chars().count() as u32)
-        .max()
-        .unwrap_or(1)
-        + 60;
+    let legend_w = legend_width(&rows, 60);
     let h = legend_height(rows.len()).max(560);
     let md = render!(dir, "solve_time_cdf", (900 + legend_w, h), |root| {
         let (plot, side) = root.split_horizontally(900);
