@@ -38,6 +38,23 @@ pub fn map_of(r: &RunRow) -> String {
 /// point is the plain vehicle, not a variant of it, and is left out of names.
 pub const AS_FILE: &str = "as-file";
 
+/// A variant name without its `name=as-file` parts (they keep the file's value):
+/// `three-speed@motor=id3,eta=0.83,mass=as-file` reads `three-speed@motor=id3,eta=0.83`.
+pub fn without_as_file(variant: &str) -> String {
+    let Some((base, rest)) = variant.split_once('@') else {
+        return variant.to_owned();
+    };
+    let kept: Vec<&str> = rest
+        .split(',')
+        .filter(|kv| kv.split_once('=').is_none_or(|(_, v)| v != AS_FILE))
+        .collect();
+    if kept.is_empty() {
+        base.to_owned()
+    } else {
+        format!("{base}@{}", kept.join(","))
+    }
+}
+
 /// The variant's other swept settings (not the motor map nor the efficiency),
 /// e.g. `mass=1848` for the mass-neutral three-speed; empty for a plain one.
 pub fn extras_of(r: &RunRow) -> String {
@@ -190,6 +207,20 @@ mod tests {
             r.overrides = format!("{{\"transmission.efficiency\":{e}}}");
         }
         r
+    }
+
+    #[test]
+    fn as_file_points_are_left_out_of_names() {
+        assert_eq!(
+            without_as_file("three-speed@motor=id3,eta=0.83,mass=as-file,shift=as-file"),
+            "three-speed@motor=id3,eta=0.83"
+        );
+        assert_eq!(without_as_file("three-speed@mass=as-file"), "three-speed");
+        assert_eq!(without_as_file("single-speed"), "single-speed");
+        assert_eq!(
+            without_as_file("three-speed@mass=1848,shift=as-file"),
+            "three-speed@mass=1848"
+        );
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! multi-speed) and short labels come from the gear counts in
 //! `figure_inputs.json`, never from vehicle names.
 
+use super::super::sensitivity::without_as_file;
 use super::super::tables::label;
 use super::super::ReportData;
 use crate::figure_inputs::{FigureInputs, VehicleFigure};
@@ -45,7 +46,7 @@ pub fn gears(data: &ReportData, name: &str) -> Option<usize> {
 /// `3sp` for the only benched vehicle with three gears, else the vehicle's name.
 pub fn vehicle_label(data: &ReportData, name: &str) -> String {
     let Some(g) = gears(data, name) else {
-        return name.to_owned();
+        return without_as_file(name);
     };
     let same: std::collections::BTreeSet<&str> = data
         .rows
@@ -56,7 +57,7 @@ pub fn vehicle_label(data: &ReportData, name: &str) -> String {
     if same.len() == 1 {
         format!("{g}sp")
     } else {
-        name.to_owned()
+        without_as_file(name)
     }
 }
 

@@ -7,7 +7,7 @@
 use super::super::plot::{pe, render};
 use super::super::tables::label;
 use super::super::ReportData;
-use super::legend::{legend, Sample};
+use super::legend::{legend, legend_width, Sample};
 use super::looks::looks;
 use super::ratio::engaged_ratio;
 use super::select::{compared, gears, run_label, Series};
@@ -34,7 +34,8 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
     let ((ra, a), (rb, b)) = (&cmp.multi, &cmp.single);
     let name = |r: &crate::runner::RunRow| {
         let g = gears(data, &r.vehicle).unwrap_or(0);
-        format!("{} ({g} gear{})", r.vehicle, if g == 1 { "" } else { "s" })
+        let v = super::super::sensitivity::without_as_file(&r.vehicle);
+        format!("{v} ({g} gear{})", if g == 1 { "" } else { "s" })
     };
     let keys = [
         (label(ra), ra.vehicle.clone()),
@@ -88,7 +89,9 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
             }),
         ),
     ];
-    let md = render!(dir, "states_comparison", (1400, 1100), |root| {
+    // The plots keep 1080 px; the legend beside them widens for long variant names.
+    let legend_w = legend_width(&rows, 60).max(320);
+    let md = render!(dir, "states_comparison", (1080 + legend_w, 1100), |root| {
         let root = root.titled(&title, ("sans-serif", 20)).map_err(pe)?;
         let (plots, side) = root.split_horizontally(1080);
         let t0 = a.t[0];
