@@ -254,12 +254,9 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
         Some(name) => Some(Experiment::load(&paths.experiment(name))?),
         None => None,
     };
-    let mut loop_settings = exp
+    let experiment_loop = exp
         .as_ref()
         .map_or_else(LoopSettings::default, |e| e.loop_settings.clone());
-    if let Some(n) = a.max_cycles {
-        loop_settings.max_cycles = Some(n);
-    }
     let entry = match &exp {
         Some(e) => experiment_entry(e, a.strategy, a.preset.as_deref(), &found[0].0, &a.vehicle)?,
         None => None,
@@ -277,8 +274,13 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
         vehicles: None,
         suites: None,
         predictor: None,
+        safety_filter: None,
         settings: toml::Table::new(),
     });
+    let mut loop_settings = strategy.loop_settings(&experiment_loop);
+    if let Some(n) = a.max_cycles {
+        loop_settings.max_cycles = Some(n);
+    }
     if let Some(p) = &a.settings {
         strategy.settings =
             crate::registry::read_settings_file(p, a.strategy, &loop_settings.grid())?;

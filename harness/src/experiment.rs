@@ -14,6 +14,8 @@
 //! preset = "default"                   # a name for these settings
 //! vehicles = ["three-speed"]           # optional restriction
 //! settings = { time_headway_s = 1.5 }  # the strategy's own settings table
+//! # predictor = "oracle"               # optional: this entry's predictor
+//! # safety_filter = false              # optional: overrides [loop] safety_filter
 //! [[sweeps]]                           # optional: vehicle variants, see `sweep`
 //! name = "eta"
 //! field = "transmission.efficiency"
@@ -65,8 +67,23 @@ pub struct StrategySpec {
     /// Overrides the experiment's predictor for this strategy.
     #[serde(default)]
     pub predictor: Option<PredictorKind>,
+    /// Overrides `[loop] safety_filter` for this strategy (e.g. the stress suite
+    /// runs each strategy with the filter and again without it, as a preset of
+    /// its own, so the safety table shows both).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub safety_filter: Option<bool>,
     #[serde(default)]
     pub settings: toml::Table,
+}
+
+impl StrategySpec {
+    /// The loop this entry runs in: the experiment's, with the entry's overrides.
+    pub fn loop_settings(&self, experiment_loop: &LoopSettings) -> LoopSettings {
+        LoopSettings {
+            safety_filter: self.safety_filter.unwrap_or(experiment_loop.safety_filter),
+            ..experiment_loop.clone()
+        }
+    }
 }
 
 fn default_preset() -> String {
@@ -110,6 +127,7 @@ impl Experiment {
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         }
         check_loop(&exp.loop_settings, path)?;
+        check_distinct_presets(&exp.strategies, path)?;
         for s in &exp.strategies {
             s.kind
                 .build(&s.settings, &exp.loop_settings.grid())
@@ -160,6 +178,34 @@ fn check_loop(l: &crate::sim::LoopSettings, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Results are tabulated by strategy and preset, so two entries of one kind and
+/// preset must run the same thing (they may select different vehicles or
+/// suites, as `paper.toml` does); an entry that changes its settings, predictor
+/// or `safety_filter` needs a preset name of its own, else its rows would be
+/// pooled with the other's under one label.
+fn check_distinct_presets(strategies: &[StrategySpec], path: &Path) -> Result<()> {
+    for (i, s) in strategies.iter().enumerate() {
+        let same_label = strategies[..i]
+            .iter()
+            .position(|o| o.kind == s.kind && o.preset == s.preset);
+        if let Some(j) = same_label {
+            let o = &strategies[j];
+            if o.settings != s.settings
+                || o.predictor != s.predictor
+                || o.safety_filter != s.safety_filter
+            {
+                bail!(
+                    "{}: strategies[{i}]: `{}` preset `{}` is already strategies[{j}] with other settings, predictor or safety_filter; give this entry its own `preset` name",
+                    path.display(),
+                    s.kind.name(),
+                    s.preset
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The experiments in `dir` (normally `experiments/`): the stems of its `*.toml`
 /// files, sorted; empty when the folder does not exist.
 pub fn available(dir: &Path) -> Vec<String> {
@@ -200,5 +246,55 @@ mod tests {
         std::fs::write(&mine, text.replace("name = \"quick\"", "name = \"mine\"")).unwrap();
         assert_eq!(Experiment::load(&mine).unwrap().name, "mine");
         assert_eq!(available(dir.path()), ["mine"]);
+    }
+
+    #[test]
+    fn an_entry_overrides_the_loop_filter_and_needs_its_own_preset() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("e.toml");
+        let entry = |preset: &str| {
+            format!("[[strategies]]\nkind = \"follower\"\npreset = \"{preset}\"\nsafety_filter = false\n")
+        };
+        let head = "name = \"e\"\nsuites = [\"stress\"]\nvehicles = [\"single-speed\"]\npredictor = \"ukf-pw\"\n[loop]\nsafety_filter = true\n[[strategies]]\nkind = \"follower\"\n";
+        std::fs::write(&p, format!("{head}{}", entry("default"))).unwrap();
+        let e = format!("{:#}", Experiment::load(&p).unwrap_err());
+        assert!(
+            e.contains("strategies[1]")
+                && e.contains("preset `default` is already strategies[0] with other"),
+            "{e}"
+        );
+        std::fs::write(&p, format!("{head}{}", entry("unfiltered"))).unwrap();
+        let exp = Experiment::load(&p).unwrap();
+        let filters: Vec<bool> = exp
+            .strategies
+            .iter()
+            .map(|s| s.loop_settings(&exp.loop_settings).safety_filter)
+            .collect();
+        assert_eq!(filters, [true, false]);
+    }
+
+    #[test]
+    fn the_stress_experiment_runs_every_strategy_with_and_without_the_filter() {
+        let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+        let paths = crate::runner::Paths::new(root.clone());
+        let exp = Experiment::load(&paths.experiment("stress")).unwrap();
+        let runs = crate::runner::expand(&exp, &paths).unwrap();
+        let mut by_kind: std::collections::BTreeMap<&str, (usize, usize)> = Default::default();
+        for r in &runs {
+            let c = by_kind.entry(r.strategy.kind.name()).or_default();
+            if r.loop_settings.safety_filter {
+                c.0 += 1;
+            } else {
+                c.1 += 1;
+                assert_eq!(r.strategy.preset, "unfiltered");
+            }
+        }
+        assert!(by_kind.len() >= 7, "{by_kind:?}");
+        assert!(
+            by_kind.values().all(|(on, off)| on == off && *on > 0),
+            "{by_kind:?}"
+        );
+        let keys: std::collections::BTreeSet<String> = runs.iter().map(|r| r.key(&paths)).collect();
+        assert_eq!(keys.len(), runs.len(), "every run its own key");
     }
 }

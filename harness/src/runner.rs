@@ -226,7 +226,7 @@ pub fn expand(exp: &Experiment, paths: &Paths) -> Result<Vec<RunSpec>> {
                         strategy: strat.clone(),
                         predictor: strat.predictor.unwrap_or(exp.predictor),
                         seed,
-                        loop_settings: exp.loop_settings.clone(),
+                        loop_settings: strat.loop_settings(&exp.loop_settings),
                         variant: (!var.overrides.is_empty()).then(|| var.clone()),
                     });
                 }

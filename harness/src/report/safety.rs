@@ -8,9 +8,11 @@
 //!
 //! With the filter on, "0 collisions" and a minimum gap of d_min / 2 measure the
 //! filter, not the controller (issue 26 item 3): every safety table then counts
-//! the filter's interventions per strategy, marks a minimum gap at the filter's
-//! floor, and [`filter_note`] points to the unfiltered counterpart experiment's
-//! report (a report reads only its own results, so it cannot quote it).
+//! the filter's interventions per strategy and marks a minimum gap at the
+//! filter's floor. An experiment that runs a strategy again with the filter off
+//! (an entry with `safety_filter = false`, e.g. `experiments/stress.toml`) gets
+//! both rows side by side, so the unfiltered collisions stand beside the
+//! filtered ones.
 
 use super::tables::label;
 use super::ReportData;
@@ -19,8 +21,6 @@ use crate::safety::signal::LINE_MARGIN_M;
 use crate::safety::LEAD_WORST_DECEL_M_S2;
 use std::collections::BTreeMap;
 use std::fmt::Write;
-
-type Key = (String, String, String);
 
 pub fn section(data: &ReportData) -> Option<String> {
     let show = data
@@ -43,41 +43,79 @@ pub fn section(data: &ReportData) -> Option<String> {
         0.5 * d,
         filter_note(data)
     );
-    let header = format!(
-        "| strategy | vehicle | runs | failed | collisions | min gap m | below d_min ({d} m) s | below d_min/2 s | fallbacks | interventions (steps) | cycles with one | red |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
-    );
+    // A strategy run with the filter and again without it (a per-entry
+    // `safety_filter` override, its own preset) shows both rows side by side:
+    // rows sort by strategy, vehicle, then filter on before off.
+    let mixed = mixed_filter(data);
+    let filter_col = |r: &RunRow| {
+        if !mixed {
+            String::new()
+        } else if r.safety_filter {
+            "on | ".into()
+        } else {
+            "off | ".into()
+        }
+    };
+    let (fh, fa) = if mixed {
+        ("filter | ", "---|")
+    } else {
+        ("", "")
+    };
     md += "### Over the suite\n\n";
-    md += &header;
-    let mut by_pair: BTreeMap<(String, String), Vec<&RunRow>> = BTreeMap::new();
-    let mut by_scn: BTreeMap<Key, Vec<&RunRow>> = BTreeMap::new();
+    md += &format!(
+        "| strategy | vehicle | {fh}runs | failed | collisions | min gap m | below d_min ({d} m) s | below d_min/2 s | fallbacks | interventions (steps) | cycles with one | red |\n|---|---|{fa}---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    );
+    let mut by_pair: BTreeMap<PairKey, Vec<&RunRow>> = BTreeMap::new();
+    let mut by_scn: BTreeMap<(String, PairKey), Vec<&RunRow>> = BTreeMap::new();
     for r in &data.rows {
-        by_pair
-            .entry((label(r), r.vehicle.clone()))
-            .or_default()
-            .push(r);
-        by_scn
-            .entry((r.scenario.clone(), label(r), r.vehicle.clone()))
-            .or_default()
-            .push(r);
+        let k = pair_key(r);
+        by_pair.entry(k.clone()).or_default().push(r);
+        by_scn.entry((r.scenario.clone(), k)).or_default().push(r);
     }
-    for ((s, v), rs) in &by_pair {
-        md += &format!("| {s} | {v} | {} |\n", cells(data, rs, true));
+    for ((_, v, _, s), rs) in &by_pair {
+        md += &format!(
+            "| {s} | {v} | {}{} |\n",
+            filter_col(rs[0]),
+            cells(data, rs, true)
+        );
     }
     md += "\n### Per scenario\n\nMin gap: the smallest spacing to the true lead in the run. Distance: the ego's (a strategy that gives up and stands shows here).\n\n";
-    md += "| scenario | strategy | vehicle | collisions | min gap m | below d_min s | below d_min/2 s | fallbacks | interventions (steps) | cycles with one | red | distance m |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-    for ((scn, s, v), rs) in &by_scn {
+    md += &format!(
+        "| scenario | strategy | vehicle | {fh}collisions | min gap m | below d_min s | below d_min/2 s | fallbacks | interventions (steps) | cycles with one | red | distance m |\n|---|---|---|{fa}---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+    );
+    for ((scn, (_, v, _, s)), rs) in &by_scn {
         let dist: f64 = rs
             .iter()
             .filter(|r| r.ok)
             .map(|r| r.metrics.distance_m)
             .sum();
         md += &format!(
-            "| {scn} | {s} | {v} | {} | {dist:.0} |\n",
+            "| {scn} | {s} | {v} | {}{} | {dist:.0} |\n",
+            filter_col(rs[0]),
             cells(data, rs, false)
         );
     }
     md.push('\n');
     Some(md)
+}
+
+/// (strategy kind, vehicle, filter off, label): a strategy's filtered and
+/// unfiltered presets next to each other, filtered first.
+type PairKey = (String, String, bool, String);
+
+fn pair_key(r: &RunRow) -> PairKey {
+    (
+        r.strategy.clone(),
+        r.vehicle.clone(),
+        !r.safety_filter,
+        label(r),
+    )
+}
+
+/// Some runs had the filter on and others off.
+fn mixed_filter(data: &ReportData) -> bool {
+    let on = data.rows.iter().filter(|r| r.safety_filter).count();
+    on > 0 && on < data.rows.len()
 }
 
 /// The table cells of a group of runs (`counts`: lead with runs and failed).
@@ -105,43 +143,25 @@ fn cells(data: &ReportData, rs: &[&RunRow], counts: bool) -> String {
     out
 }
 
-/// Experiments run with the filter on and their counterpart with it off, as
-/// `experiments/stress.toml` names it.
-const UNFILTERED_COUNTERPART: [(&str, &str); 1] = [("stress", "stress-unfiltered")];
-
-/// What the filter was, what that means for the safety columns, and where the
-/// unfiltered loop is reported.
+/// What the filter was, and what that means for the safety columns.
 pub fn filter_note(data: &ReportData) -> String {
     let on = data.rows.iter().filter(|r| r.safety_filter).count();
     if on == 0 {
-        let mut s = String::from("The loop's safety filter was off in every run: the collisions and gaps are the controllers' own.");
-        if let Some((f, _)) = UNFILTERED_COUNTERPART
-            .iter()
-            .find(|(_, off)| *off == data.experiment)
-        {
-            s += &format!(" The same suite with the filter on is the experiment `{f}`: `reports/{f}/report.md`.");
-        }
-        return s;
+        return String::from("The loop's safety filter was off in every run: the collisions and gaps are the controllers' own.");
     }
-    let state = if on == data.rows.len() {
-        "on in every run"
-    } else {
-        "on in some runs only"
-    };
     let floor = 0.5 * data.spacing().d_min_m;
-    let mut s = format!(
-        "The loop's safety filter was {state}: it overrides any command that would let the spacing fall below d_min / 2 = {floor:.1} m in the worst case, so with it on the collisions and minimum gaps measure the filter as much as the controller (a minimum gap marked *filter floor* is the filter's {floor:.1} m; *interventions*: the plant steps whose command it replaced, per strategy)."
+    let what = format!(
+        "it overrides any command that would let the spacing fall below d_min / 2 = {floor:.1} m in the worst case, so with it on the collisions and minimum gaps measure the filter as much as the controller (a minimum gap marked *filter floor* is the filter's {floor:.1} m; *interventions*: the plant steps whose command it replaced, per strategy)"
     );
-    match UNFILTERED_COUNTERPART
-        .iter()
-        .find(|(f, _)| *f == data.experiment)
-    {
-        Some((_, off)) => s += &format!(
-            " What the controllers do without it is the experiment `{off}` (the same suite, filter off): `reports/{off}/report.md`; this report reads only its own results, so its collisions are not repeated here."
-        ),
-        None => s += " No experiment is known to rerun these runs with the filter off, so nothing here says what the controllers do without it.",
+    if on == data.rows.len() {
+        return format!(
+            "The loop's safety filter was on in every run: {what}. No run of this experiment had it off, so nothing here says what the controllers do without it (an entry with `safety_filter = false` and a preset of its own adds that)."
+        );
     }
-    s
+    format!(
+        "The loop's safety filter was on in {on} of the {} runs: {what}. The runs with it off (column *filter*: off; entries with `safety_filter = false`, each a preset of its own) are the controllers' own collisions and gaps, on the same scenarios.",
+        data.rows.len()
+    )
 }
 
 /// The smallest gap over the group's completed runs, marked where it is the
@@ -190,7 +210,11 @@ mod tests {
         let line = md.lines().find(|l| l.starts_with("| nmpc |")).unwrap();
         assert!(line.contains("| 2.50 (filter floor) |"), "{line}");
         assert!(line.contains("| 30 |"), "{line}");
-        assert!(md.contains("`reports/stress-unfiltered/report.md`"), "{md}");
+        assert!(
+            md.contains("nothing here says what the controllers do without it"),
+            "{md}"
+        );
+        assert!(!md.contains("| filter |"), "{md}");
         let dp = md.lines().find(|l| l.starts_with("| dp |")).unwrap();
         assert!(dp.contains("| 10.00 |"), "{dp}");
         // The comfort table counts them too.
@@ -199,6 +223,48 @@ mod tests {
         assert!(
             line.contains("| 2.50 (filter floor) |") && line.contains("| 30 |"),
             "{line}"
+        );
+    }
+
+    #[test]
+    fn a_strategy_with_and_without_the_filter_sits_side_by_side() {
+        let mut off = filtered("nmpc", 0.0, 0);
+        off.safety_filter = false;
+        off.preset = "unfiltered".into();
+        off.metrics.collisions = 1;
+        let d = data(vec![
+            filtered("nmpc", 2.5, 30),
+            off,
+            filtered("dp", 10.0, 0),
+            filtered("relaxed-nmpc", 2.5, 3),
+        ]);
+        let md = section(&d).unwrap();
+        assert!(md.contains("on in 3 of the 4 runs"), "{md}");
+        let suite: Vec<&str> = md
+            .lines()
+            .skip_while(|l| !l.starts_with("### Over the suite"))
+            .filter(|l| l.starts_with("| ") && !l.starts_with("| strategy"))
+            .take_while(|l| !l.starts_with("| scenario"))
+            .collect();
+        let names: Vec<&str> = suite
+            .iter()
+            .map(|l| l.split(" | ").next().unwrap())
+            .collect();
+        assert_eq!(
+            names,
+            ["| dp", "| nmpc", "| nmpc-unfiltered", "| relaxed-nmpc"],
+            "{md}"
+        );
+        assert!(
+            suite[1].contains("| on | ") && suite[1].contains("| 2.50 (filter floor) |"),
+            "{}",
+            suite[1]
+        );
+        // The unfiltered row: its collision and its 0 m gap, no floor mark.
+        assert!(
+            suite[2].contains("| off | 1 | 0 | 1 | 0.00 |"),
+            "{}",
+            suite[2]
         );
     }
 
