@@ -166,12 +166,11 @@ impl Strategy for Miqp {
                 p
             }
             None => {
-                let status = match sol.outcome.status {
-                    crate::bnb::BnbStatus::Infeasible => SolveStatus::Infeasible,
-                    crate::bnb::BnbStatus::TimeLimit | crate::bnb::BnbStatus::NodeLimit => {
-                        SolveStatus::TimeLimit
-                    }
-                    _ => SolveStatus::NumericalFailure,
+                // No incumbent: an "optimal" or "gap reached" tree without a
+                // point is a numerical failure, the rest say why there is none.
+                let status = match SolveStatus::from(sol.outcome.status) {
+                    SolveStatus::Optimal | SolveStatus::GapReached => SolveStatus::NumericalFailure,
+                    other => other,
                 };
                 let mut stats = base_stats(&sol.outcome);
                 stats.extra.insert("fallback".into(), 1.0);

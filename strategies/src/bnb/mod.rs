@@ -90,6 +90,20 @@ pub enum BnbStatus {
     NumericalFailure,
 }
 
+impl From<BnbStatus> for ecoshift_models::strategy::SolveStatus {
+    /// A node limit is a budget like the time limit: the plan is the incumbent.
+    fn from(b: BnbStatus) -> Self {
+        use ecoshift_models::strategy::SolveStatus as S;
+        match b {
+            BnbStatus::Optimal => S::Optimal,
+            BnbStatus::GapReached => S::GapReached,
+            BnbStatus::TimeLimit | BnbStatus::NodeLimit => S::TimeLimit,
+            BnbStatus::Infeasible => S::Infeasible,
+            BnbStatus::NumericalFailure => S::NumericalFailure,
+        }
+    }
+}
+
 /// A set of bound overrides `(variable, lb, ub)` applied on top of the problem's
 /// bounds, e.g. a gear schedule to start a dive from.
 pub type Restriction = Vec<(usize, f64, f64)>;

@@ -4,22 +4,12 @@
 use super::builder::MpcProblem;
 use super::layout::KW;
 use super::settings::EtaPlacement;
-use crate::bnb::{BnbOutcome, BnbStatus};
+use crate::bnb::BnbOutcome;
 use ecoshift_models::efficiency::battery_side_power_w;
 use ecoshift_models::strategy::{Plan, SolveStats, SolveStatus};
 
 /// A slack counts as active above this [m].
 pub const SLACK_ACTIVE_M: f64 = 1e-3;
-
-pub fn status_of(b: BnbStatus) -> SolveStatus {
-    match b {
-        BnbStatus::Optimal => SolveStatus::Optimal,
-        BnbStatus::GapReached => SolveStatus::GapReached,
-        BnbStatus::TimeLimit | BnbStatus::NodeLimit => SolveStatus::TimeLimit,
-        BnbStatus::Infeasible => SolveStatus::Infeasible,
-        BnbStatus::NumericalFailure => SolveStatus::NumericalFailure,
-    }
-}
 
 /// Per-step diagnostics of a solution.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,7 +112,7 @@ pub fn plan_from(
         accel_m_s2: l.a.iter().map(|&j| x[j]).collect(),
         gear: l.gears(x),
         friction_brake_n: l.fb.iter().map(|&j| x[j].max(0.0)).collect(),
-        status: status_of(out.status),
+        status: out.status.into(),
         stats,
     }
 }

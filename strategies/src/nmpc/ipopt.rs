@@ -118,6 +118,22 @@ pub enum IpoptStatus {
     Unavailable,
 }
 
+impl From<IpoptStatus> for ecoshift_models::strategy::SolveStatus {
+    /// IPOPT's "acceptable" level is looser than its convergence test, so it
+    /// counts as not converged; without the feature the strategy falls back.
+    fn from(s: IpoptStatus) -> Self {
+        use ecoshift_models::strategy::SolveStatus as S;
+        match s {
+            IpoptStatus::Converged => S::Optimal,
+            IpoptStatus::Acceptable | IpoptStatus::MaxIter => S::NotConverged,
+            IpoptStatus::TimeLimit => S::TimeLimit,
+            IpoptStatus::Infeasible => S::Infeasible,
+            IpoptStatus::NaN | IpoptStatus::Failed => S::NumericalFailure,
+            IpoptStatus::Unavailable => S::Fallback,
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct IpoptResult {
     pub status: IpoptStatus,

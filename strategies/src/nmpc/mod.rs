@@ -161,14 +161,11 @@ impl Warm {
 
 /// The outcome of one SQP solve turned into a status, a solution and stats.
 pub(crate) fn outcome(res: &SqpResult) -> (SolveStatus, Option<(Vec<f64>, f64)>) {
-    match res.status {
-        SqpStatus::Converged => (SolveStatus::Optimal, Some((res.x.clone(), res.objective))),
-        SqpStatus::MaxIter | SqpStatus::LineSearchFailed => {
-            (SolveStatus::NotConverged, res.best_feasible.clone())
-        }
-        SqpStatus::QpInfeasible => (SolveStatus::Infeasible, res.best_feasible.clone()),
-        SqpStatus::QpFailed => (SolveStatus::NumericalFailure, res.best_feasible.clone()),
-    }
+    let point = match res.status {
+        SqpStatus::Converged => Some((res.x.clone(), res.objective)),
+        _ => res.best_feasible.clone(),
+    };
+    (res.status.into(), point)
 }
 
 pub(crate) fn sqp_stats(res: &SqpResult, objective: Option<f64>) -> SolveStats {
@@ -346,14 +343,7 @@ pub(crate) fn ipopt_outcome(
     res: &IpoptResult,
     s: &IpoptSettings,
 ) -> (SolveStatus, Option<(Vec<f64>, f64)>, SolveStats) {
-    let status = match res.status {
-        IpoptStatus::Converged => SolveStatus::Optimal,
-        IpoptStatus::Acceptable | IpoptStatus::MaxIter => SolveStatus::NotConverged,
-        IpoptStatus::TimeLimit => SolveStatus::TimeLimit,
-        IpoptStatus::Infeasible => SolveStatus::Infeasible,
-        IpoptStatus::NaN | IpoptStatus::Failed => SolveStatus::NumericalFailure,
-        IpoptStatus::Unavailable => SolveStatus::Fallback,
-    };
+    let status = res.status.into();
     let sol = res.usable(s);
     let mut st = SolveStats {
         objective: sol.as_ref().map(|s| s.1),

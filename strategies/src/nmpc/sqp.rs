@@ -170,6 +170,20 @@ pub enum SqpStatus {
     QpFailed,
 }
 
+impl From<SqpStatus> for ecoshift_models::strategy::SolveStatus {
+    /// A stall counts as not converged, like the iteration limit: the plan is
+    /// the best feasible iterate, if any.
+    fn from(s: SqpStatus) -> Self {
+        use ecoshift_models::strategy::SolveStatus as S;
+        match s {
+            SqpStatus::Converged => S::Optimal,
+            SqpStatus::MaxIter | SqpStatus::LineSearchFailed => S::NotConverged,
+            SqpStatus::QpInfeasible => S::Infeasible,
+            SqpStatus::QpFailed => S::NumericalFailure,
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct SqpResult {
     pub status: SqpStatus,
