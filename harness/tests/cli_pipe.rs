@@ -2,12 +2,10 @@
 //! process quietly (success, or killed by SIGPIPE like `ls | head`), never with
 //! a panic and a backtrace.
 
-use std::path::PathBuf;
-use std::process::{Command, Stdio};
+mod common;
+use common::repo;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use std::process::{Command, Stdio};
 
 /// Runs `ecoshift <args>` with its stdout's read end closed before it writes.
 fn run_with_closed_stdout(args: &[&str]) -> (std::process::ExitStatus, String) {

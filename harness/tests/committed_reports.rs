@@ -4,12 +4,11 @@
 //! anyone, so it fails here (rebuild it with `ecoshift bench <name>` from a clean
 //! checkout, or delete it).
 
+mod common;
+use common::repo;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 /// What a report's header says about its origin.
 #[derive(Debug, PartialEq)]

@@ -2,12 +2,10 @@
 //! output root itself), its JSON metadata are numbers where they are numbers, and
 //! the bound the branch-and-bound certified stands beside its gap.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+use common::repo;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use std::process::Command;
 
 #[test]
 fn export_writes_typed_json_under_the_out_root_and_says_it_runs_miqp() {

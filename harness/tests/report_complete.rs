@@ -5,15 +5,13 @@
 //! `--allow-partial` the report lists the missing runs at its top. A report
 //! removes the figures it did not draw this time.
 
-use ecoshift::experiment::Experiment;
-use ecoshift::registry::StrategyKind;
-use ecoshift::runner::{read_summaries, run_experiment, BenchOptions, Paths, EXPECTED_RUNS};
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::repo;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use ecoshift::registry::StrategyKind;
+use ecoshift::runner::{read_summaries, Paths, EXPECTED_RUNS};
+use std::path::Path;
+use std::process::Command;
 
 /// `ecoshift --root <repo> --out <out> <args>`: (exit code, stdout, stderr).
 fn ecoshift(out: &Path, args: &[&str]) -> (i32, String, String) {
@@ -69,20 +67,10 @@ fn no_experiment_or_no_results_fails_and_writes_no_report() {
 
 /// `experiments/quick.toml` cut to the follower on the drive cycles (4 runs).
 fn bench(out: &Path) -> Paths {
-    let mut exp = Experiment::load(&repo().join("experiments/quick.toml")).unwrap();
+    let mut exp = common::quick();
     exp.suites = vec!["cycles".into()];
     exp.strategies.retain(|s| s.kind == StrategyKind::Follower);
-    let paths = Paths {
-        root: repo(),
-        out: out.to_owned(),
-    };
-    let opts = BenchOptions {
-        rerun: false,
-        jobs: 2,
-        progress: false,
-        shard: None,
-    };
-    let s = run_experiment(&exp, &paths, &opts).unwrap();
+    let (paths, s) = common::bench(&exp, out, 2);
     assert_eq!((s.total, s.failed), (4, 0));
     paths
 }

@@ -2,17 +2,14 @@
 //! report and every figure come from that folder alone, and results from before
 //! `figure_inputs.json` still report, naming the figures they cannot draw.
 
-use ecoshift::experiment::Experiment;
+mod common;
+use common::repo;
+
 use ecoshift::registry::StrategyKind;
-use ecoshift::runner::{run_experiment, BenchOptions, Paths};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 const EXP: &str = "report-moved";
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 /// A fresh directory, removed when dropped; derefs to its path.
 fn scratch(name: &str) -> Dir {
@@ -52,22 +49,12 @@ fn copy_dir(from: &Path, to: &Path) {
 /// The follower and `nmpc` on one SUMO run, both vehicles: every figure but the
 /// profiles (one optimizing strategy) has something to draw.
 fn bench(out: &Path) {
-    let mut exp = Experiment::load(&repo().join("experiments/quick.toml")).unwrap();
+    let mut exp = common::quick();
     exp.name = EXP.into();
     exp.suites = vec!["paper-sumo/run-01".into()];
     exp.strategies
         .retain(|s| matches!(s.kind, StrategyKind::Follower | StrategyKind::Nmpc));
-    let paths = Paths {
-        root: repo(),
-        out: out.to_owned(),
-    };
-    let opts = BenchOptions {
-        rerun: false,
-        jobs: 2,
-        progress: false,
-        shard: None,
-    };
-    let s = run_experiment(&exp, &paths, &opts).unwrap();
+    let (_, s) = common::bench(&exp, out, 2);
     assert_eq!((s.failed, s.ran), (0, 4));
 }
 

@@ -2,14 +2,13 @@
 //! seed and the chosen entry's settings); a run in which every cycle fell back
 //! fails, and every run prints its fallback count.
 
-use ecoshift::experiment::Experiment;
-use ecoshift::runner::{read_summaries, run_experiment, BenchOptions, Paths};
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{repo, scratch};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use ecoshift::experiment::Experiment;
+use ecoshift::runner::{read_summaries, Paths};
+use std::path::Path;
+use std::process::Command;
 
 /// A small experiment with a non-default loop, predictor and seed, and two
 /// dp-mpc entries whose settings differ.
@@ -52,28 +51,11 @@ fn ecoshift(root: &Path, out: &Path, args: &[&str]) -> (Option<i32>, String, Str
 
 #[test]
 fn run_with_experiment_reproduces_the_bench_row() {
-    let dir = tempfile::Builder::new()
-        .prefix("ecoshift-")
-        .tempdir()
-        .unwrap();
+    let dir = scratch();
     let file = dir.path().join("run-repro.toml");
     std::fs::write(&file, EXP).unwrap();
     let exp = Experiment::load(&file).unwrap();
-    let bench_paths = Paths {
-        root: repo(),
-        out: dir.path().join("bench"),
-    };
-    let s = run_experiment(
-        &exp,
-        &bench_paths,
-        &BenchOptions {
-            rerun: false,
-            jobs: 1,
-            progress: false,
-            shard: None,
-        },
-    )
-    .unwrap();
+    let (bench_paths, s) = common::bench(&exp, &dir.path().join("bench"), 1);
     assert_eq!((s.total, s.failed), (2, 0));
     let rows = read_summaries(&bench_paths, "run-repro").unwrap();
     let out = dir.path().join("run");
@@ -123,10 +105,7 @@ fn run_with_experiment_reproduces_the_bench_row() {
 
 #[test]
 fn run_defaults_to_the_papers_predictor_and_takes_max_cycles_and_seed() {
-    let dir = tempfile::Builder::new()
-        .prefix("ecoshift-")
-        .tempdir()
-        .unwrap();
+    let dir = scratch();
     let (code, stdout, stderr) = ecoshift(
         &repo(),
         dir.path(),
@@ -155,10 +134,7 @@ fn run_defaults_to_the_papers_predictor_and_takes_max_cycles_and_seed() {
 
 #[test]
 fn an_unknown_preset_names_the_experiments_presets() {
-    let dir = tempfile::Builder::new()
-        .prefix("ecoshift-")
-        .tempdir()
-        .unwrap();
+    let dir = scratch();
     let (code, _, stderr) = ecoshift(
         &repo(),
         dir.path(),
@@ -186,10 +162,7 @@ fn an_unknown_preset_names_the_experiments_presets() {
 #[test]
 fn a_run_where_every_cycle_fell_back_fails() {
     // dp on the cut-in: the lead change makes every cycle infeasible.
-    let dir = tempfile::Builder::new()
-        .prefix("ecoshift-")
-        .tempdir()
-        .unwrap();
+    let dir = scratch();
     let (code, stdout, stderr) = ecoshift(
         &repo(),
         dir.path(),
@@ -215,10 +188,7 @@ fn a_run_where_every_cycle_fell_back_fails() {
 
 #[test]
 fn a_missing_vehicle_is_one_error_listing_the_vehicles() {
-    let dir = tempfile::Builder::new()
-        .prefix("ecoshift-")
-        .tempdir()
-        .unwrap();
+    let dir = scratch();
     for args in [
         &[
             "run",

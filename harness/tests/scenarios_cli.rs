@@ -3,13 +3,12 @@
 //! the command fails at the end. A recording cut short (the lead never reaches
 //! the road's end) is an error, not a warning.
 
-use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{repo, scratch};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use std::io::{Read, Write};
+use std::path::Path;
+use std::process::Command;
 
 fn copy(from: &Path, to: &Path, files: &[&str]) {
     std::fs::create_dir_all(to).unwrap();
@@ -43,10 +42,7 @@ fn cut_run(scenarios: &Path) {
 /// A root with `cycles/udds` (good), `broken/bad-a` (an unknown field),
 /// `broken/bad-b` (a missing cycle file) and, with `cut`, `cut/run-01`.
 fn fixture(cut: bool) -> tempfile::TempDir {
-    let root = tempfile::Builder::new()
-        .prefix("ecoshift-")
-        .tempdir()
-        .unwrap();
+    let root = scratch();
     let sc = root.path().join("scenarios");
     std::fs::create_dir_all(root.path().join("vehicles")).unwrap();
     let udds = repo().join("scenarios/cycles/udds");

@@ -63,6 +63,30 @@ pub struct DpStep {
     pub jerk_relaxed: bool,
 }
 
+impl DpStep {
+    /// The stage from `state` under `choice`, its gap to the lead at the start.
+    fn new(
+        state: &EgoState,
+        lead_pos_m: f64,
+        c: &Choice,
+        feasible: bool,
+        jerk_relaxed: bool,
+    ) -> Self {
+        DpStep {
+            time_s: state.time_s,
+            pos_m: state.pos_m,
+            speed_m_s: state.speed_m_s,
+            gap_m: lead_pos_m - state.pos_m,
+            accel_m_s2: c.accel_m_s2,
+            gear: c.gear,
+            energy_j: c.energy_j,
+            min_margin_m: c.min_margin_m,
+            feasible,
+            jerk_relaxed,
+        }
+    }
+}
+
 /// Size and timing of a solve.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct DpSolveStats {
@@ -168,35 +192,18 @@ impl DpSolution {
                     c.energy_j = e;
                 }
             }
-            sol.trajectory.push(DpStep {
-                time_s: state.time_s,
-                pos_m: state.pos_m,
-                speed_m_s: state.speed_m_s,
-                gap_m: sol.lead.at(state.time_s).0 - state.pos_m,
-                accel_m_s2: c.accel_m_s2,
-                gear: c.gear,
-                energy_j: c.energy_j,
-                min_margin_m: c.min_margin_m,
-                feasible: ok,
-                jerk_relaxed: c.jerk_relaxed,
-            });
+            let lead_pos = sol.lead.at(state.time_s).0;
+            sol.trajectory
+                .push(DpStep::new(&state, lead_pos, &c, ok, c.jerk_relaxed));
             sol.predicted_energy_j += c.energy_j;
             state = c.end;
             peak = peak.max(sol.values.bytes());
         }
         if let Some(c) = sol.tail(vehicle, state) {
-            sol.trajectory.push(DpStep {
-                time_s: state.time_s,
-                pos_m: state.pos_m,
-                speed_m_s: state.speed_m_s,
-                gap_m: sol.lead.at(state.time_s).0 - state.pos_m,
-                accel_m_s2: c.accel_m_s2,
-                gear: c.gear,
-                energy_j: c.energy_j,
-                min_margin_m: c.min_margin_m,
-                feasible: c.min_margin_m >= 0.0,
-                jerk_relaxed: false,
-            });
+            let lead_pos = sol.lead.at(state.time_s).0;
+            let feasible = c.min_margin_m >= 0.0;
+            sol.trajectory
+                .push(DpStep::new(&state, lead_pos, &c, feasible, false));
             sol.predicted_energy_j += c.energy_j;
         }
         sol.stats.forward_s = t.elapsed().as_secs_f64();

@@ -78,6 +78,63 @@ pub struct LookupCtx<'a> {
     pub accel_weight: f64,
 }
 
+impl LookupCtx<'_> {
+    /// What a candidate stage is worth: its energy, the comfort price of its
+    /// acceleration, the cost-to-go where it ends, and the shift penalty.
+    fn stage_value(&self, energy_j: f64, accel: f64, cost_to_go: f64, shifts: bool) -> f64 {
+        let pen = if shifts { self.shift_penalty_j } else { 0.0 };
+        energy_j + self.accel_weight * accel * accel * self.grid.stage_s + cost_to_go + pen
+    }
+}
+
+/// The cheapest candidate of a stage, and the cheapest that keeps the jerk rate
+/// limit against the ego's current acceleration (preferred when there is one).
+/// A candidate must beat the best so far by 1e-6 J, so earlier ones win ties.
+struct Best {
+    jerk_lo: f64,
+    jerk_hi: f64,
+    accel_now: f64,
+    jerk_rate_limit: bool,
+    any: Option<Choice>,
+    within_jerk: Option<Choice>,
+}
+
+impl Best {
+    fn new(ctx: &LookupCtx<'_>, state: &EgoState) -> Self {
+        let lim = &ctx.vehicle.config.limits;
+        let dt = ctx.grid.stage_s;
+        Best {
+            jerk_lo: lim.jerk_min_m_s3 * dt - 1e-9,
+            jerk_hi: lim.jerk_max_m_s3 * dt + 1e-9,
+            accel_now: state.accel_m_s2,
+            jerk_rate_limit: ctx.jerk_rate_limit,
+            any: None,
+            within_jerk: None,
+        }
+    }
+
+    fn offer(&mut self, c: Choice) {
+        let da = c.accel_m_s2 - self.accel_now;
+        let jerk_ok = !self.jerk_rate_limit || (da >= self.jerk_lo && da <= self.jerk_hi);
+        let better = |b: &Option<Choice>| b.is_none_or(|b| c.value_j < b.value_j - 1e-6);
+        if jerk_ok && better(&self.within_jerk) {
+            self.within_jerk = Some(c);
+        }
+        if better(&self.any) {
+            self.any = Some(c);
+        }
+    }
+
+    /// The choice: within the jerk limit if any candidate was, else the cheapest
+    /// with the limit dropped (and marked so).
+    fn finish(self) -> Option<Choice> {
+        self.within_jerk.or(self.any.map(|c| Choice {
+            jerk_relaxed: true,
+            ..c
+        }))
+    }
+}
+
 /// The best command for stage k from `state`, given V_{k+1} (`next`).
 pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> Option<Choice> {
     let grid = ctx.grid;
@@ -93,12 +150,10 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
         .ceil()
         .max(0.0) as usize;
     let j_hi = (((v + lim.accel_max_m_s2 * dt) / grid.dv + 1e-9).floor() as usize).min(grid.nv - 1);
-    let (jerk_lo, jerk_hi) = (lim.jerk_min_m_s3 * dt - 1e-9, lim.jerk_max_m_s3 * dt + 1e-9);
     let cur_gear = state.gear.min(grid.n_gears - 1);
     // The engaged gear first, so that ties keep it.
     let gears = std::iter::once(cur_gear).chain((0..grid.n_gears).filter(|&g| g != cur_gear));
-    let mut best: Option<Choice> = None;
-    let mut best_jerk: Option<Choice> = None;
+    let mut best = Best::new(ctx, &state);
     let mut states = Vec::with_capacity(m);
     for g in gears {
         for j in j_lo..=j_hi {
@@ -127,35 +182,18 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
             else {
                 continue;
             };
-            let pen = if g != cur_gear {
-                ctx.shift_penalty_j
-            } else {
-                0.0
-            };
-            let c = Choice {
+            best.offer(Choice {
                 accel_m_s2: accel,
                 gear: g,
                 energy_j: energy,
-                value_j: energy + ctx.accel_weight * accel * accel * dt + cost_to_go + pen,
+                value_j: ctx.stage_value(energy, accel, cost_to_go, g != cur_gear),
                 end,
                 min_margin_m: margin.max(0.0),
                 jerk_relaxed: false,
-            };
-            let da = accel - state.accel_m_s2;
-            let jerk_ok = !ctx.jerk_rate_limit || (da >= jerk_lo && da <= jerk_hi);
-            let better = |b: &Option<Choice>| b.is_none_or(|b| c.value_j < b.value_j - 1e-6);
-            if jerk_ok && better(&best_jerk) {
-                best_jerk = Some(c);
-            }
-            if better(&best) {
-                best = Some(c);
-            }
+            });
         }
     }
-    best_jerk.or(best.map(|c| Choice {
-        jerk_relaxed: true,
-        ..c
-    }))
+    best.finish()
 }
 
 /// The same choice as [`lookup`] for a state exactly on speed node `i` at the
@@ -172,18 +210,15 @@ pub fn lookup_on_node(
     next: &[f32],
 ) -> Option<Choice> {
     let grid = ctx.grid;
-    let lim = &ctx.vehicle.config.limits;
     let (m, dt) = (grid.substeps, grid.stage_s);
     let t = state.time_s;
     let lead: Vec<f64> = (0..=m)
         .map(|n| ctx.lead.pos(t + n as f64 * grid.sub_dt))
         .collect();
     let floor: Vec<f64> = (0..=m).map(|n| grid.floor_at(k, n)).collect();
-    let (jerk_lo, jerk_hi) = (lim.jerk_min_m_s3 * dt - 1e-9, lim.jerk_max_m_s3 * dt + 1e-9);
     let cur_gear = state.gear.min(grid.n_gears - 1);
     let gears = std::iter::once(cur_gear).chain((0..grid.n_gears).filter(|&g| g != cur_gear));
-    let mut best: Option<Choice> = None;
-    let mut best_jerk: Option<Choice> = None;
+    let mut best = Best::new(ctx, &state);
     for o in 0..grid.n_off {
         let j = i as i64 + grid.off_min + o as i64;
         if j < 0 || j >= grid.nv as i64 || !tr.any[i * grid.n_off + o] {
@@ -211,16 +246,11 @@ pub fn lookup_on_node(
             else {
                 continue;
             };
-            let pen = if g != cur_gear {
-                ctx.shift_penalty_j
-            } else {
-                0.0
-            };
-            let c = Choice {
+            best.offer(Choice {
                 accel_m_s2: accel,
                 gear: g,
                 energy_j: e as f64,
-                value_j: e as f64 + ctx.accel_weight * accel * accel * dt + cost_to_go + pen,
+                value_j: ctx.stage_value(e as f64, accel, cost_to_go, g != cur_gear),
                 end: EgoState {
                     time_s: t + dt,
                     pos_m: end_pos,
@@ -231,22 +261,10 @@ pub fn lookup_on_node(
                 },
                 min_margin_m: margin.max(0.0),
                 jerk_relaxed: false,
-            };
-            let da = accel - state.accel_m_s2;
-            let jerk_ok = !ctx.jerk_rate_limit || (da >= jerk_lo && da <= jerk_hi);
-            let better = |b: &Option<Choice>| b.is_none_or(|b| c.value_j < b.value_j - 1e-6);
-            if jerk_ok && better(&best_jerk) {
-                best_jerk = Some(c);
-            }
-            if better(&best) {
-                best = Some(c);
-            }
+            });
         }
     }
-    best_jerk.or(best.map(|c| Choice {
-        jerk_relaxed: true,
-        ..c
-    }))
+    best.finish()
 }
 
 /// What to do when no candidate is feasible: brake as hard as allowed in the

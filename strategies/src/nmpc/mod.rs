@@ -284,15 +284,23 @@ impl Default for Nmpc {
     }
 }
 
-pub(crate) fn take_prepared(
+/// This cycle's problem: the one `prepare` built for this input, else built
+/// now. Bad input gives the fallback plan instead, and drops the warm start
+/// (it belongs to a problem this cycle does not have).
+pub(crate) fn take_prepared<W>(
     prepared: &mut Option<(f64, Result<MpcProblem, crate::mpc::BuildError>)>,
     input: &PlanInput<'_>,
     s: &MpcSettings,
-) -> Result<MpcProblem, crate::mpc::BuildError> {
-    match prepared.take() {
+    warm: &mut Option<W>,
+) -> Result<MpcProblem, Plan> {
+    let built = match prepared.take() {
         Some((t, b)) if t == input.ego.time_s => b,
         _ => build(input, s),
-    }
+    };
+    built.map_err(|_| {
+        *warm = None;
+        bad_input_plan(input, s)
+    })
 }
 
 /// The fixed-schedule NLP (ratio per step) and its start: the warm start
@@ -368,12 +376,9 @@ impl Strategy for Nmpc {
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         let s = self.settings.clone();
         let (n, dt) = (s.mpc.steps(), s.mpc.dt_s);
-        let mp = match take_prepared(&mut self.prepared, input, &s.mpc) {
+        let mp = match take_prepared(&mut self.prepared, input, &s.mpc, &mut self.warm) {
             Ok(mp) => mp,
-            Err(_) => {
-                self.warm = None;
-                return bad_input_plan(input, &s.mpc);
-            }
+            Err(fallback) => return fallback,
         };
         let veh = input.vehicle;
         let r = veh.ratio(s.gear.min(veh.n_gears() - 1));

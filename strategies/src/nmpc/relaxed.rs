@@ -18,8 +18,7 @@
 //! compared; the relaxed NLP itself has a continuous ratio and no shifts to price.
 
 use super::{
-    bad_input_plan, outcome, plan_of, solve_fixed, sqp, sqp_stats, take_prepared, NmpcNlp,
-    NmpcSettings, Warm,
+    outcome, plan_of, solve_fixed, sqp, sqp_stats, take_prepared, NmpcNlp, NmpcSettings, Warm,
 };
 use crate::mpc::shifting::count_shifts;
 use crate::mpc::solution::fallback_plan;
@@ -118,12 +117,9 @@ impl Strategy for RelaxedNmpc {
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         let s = self.settings.nmpc.clone();
         let (n, dt) = (s.mpc.steps(), s.mpc.dt_s);
-        let mp = match take_prepared(&mut self.prepared, input, &s.mpc) {
+        let mp = match take_prepared(&mut self.prepared, input, &s.mpc, &mut self.warm) {
             Ok(mp) => mp,
-            Err(_) => {
-                self.warm = None;
-                return bad_input_plan(input, &s.mpc);
-            }
+            Err(fallback) => return fallback,
         };
         let veh = input.vehicle;
         let rs: Vec<f64> = (0..veh.n_gears()).map(|g| veh.ratio(g)).collect();
