@@ -6,18 +6,14 @@
 
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::prediction::LeadPrediction;
-use ecoshift_models::scenario::{EgoStart, Scenario, Trajectory};
+use ecoshift_models::scenario::{Scenario, Trajectory};
 use ecoshift_models::strategy::{PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::mpc::testbed::closed_loop;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
-use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
+use std::collections::BTreeMap;
 
-fn vehicle(name: &str) -> Vehicle {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    Vehicle::load(&root.join(format!("vehicles/{name}.toml"))).unwrap()
-}
+use ecoshift_testkit::vehicle;
 
 /// Lead at constant `v_lead` from position 100, the ego `gap0` behind at `v0`.
 fn constant_lead(duration_s: f64, v_lead: f64, v0: f64, gap0: f64) -> Scenario {
@@ -28,29 +24,7 @@ fn constant_lead(duration_s: f64, v_lead: f64, v0: f64, gap0: f64) -> Scenario {
         speed: vec![v_lead; n + 1],
         t,
     };
-    let mut vehicles = BTreeMap::new();
-    vehicles.insert("lead".to_string(), lead.clone());
-    Scenario {
-        id: "test/constant".into(),
-        suite: "test".into(),
-        source: PathBuf::new(),
-        lead_id: "lead".into(),
-        lead,
-        lead_length_m: 0.0,
-        vehicles,
-        connected: BTreeSet::new(),
-        signals: vec![],
-        ego_start: EgoStart {
-            time_s: 0.0,
-            pos_m: 100.0 - gap0,
-            speed_m_s: v0,
-        },
-        end_time_s: duration_s,
-        v2x_range_m: 500.0,
-        seed: None,
-        provenance: BTreeMap::new(),
-        perturbations: Default::default(),
-    }
+    ecoshift_testkit::synthetic_scenario("test/constant", lead, v0, gap0, duration_s)
 }
 
 fn report(

@@ -6,6 +6,8 @@
 //! * [`Situation`]: the standard control cycle of the tests: the ego a given
 //!   gap behind a scenario's lead at its speed, with a constant-speed prediction
 //!   of the lead from its true state (σ = 0) on the paper's grid.
+//! * [`synthetic_scenario`]: a scenario around a given lead trajectory, for
+//!   closed loops on traffic made up by the test.
 //! * [`concave_pull`]: the small SOS2 instance whose optimum is known by hand.
 //!
 //! A dev-dependency of `ecoshift-strategies` although it depends on it: Cargo
@@ -15,11 +17,12 @@
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::prediction::LeadPrediction;
-use ecoshift_models::scenario::{manifest::load_scenario, Scenario};
+use ecoshift_models::scenario::{manifest::load_scenario, EgoStart, Scenario, Trajectory};
 use ecoshift_models::strategy::PlanInput;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::milp::{Problem, SosKind, SosSet, VarKind};
 use ecoshift_strategies::mpc::testbed::constant_speed_prediction;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 
 /// The repository root (vehicles/, scenarios/, experiments/, data/).
@@ -37,6 +40,42 @@ pub fn vehicle(name: &str) -> Vehicle {
 pub fn scenario(id: &str) -> Scenario {
     let path = repo().join(format!("scenarios/{id}/manifest.toml"));
     load_scenario(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A scenario whose only vehicle is `lead` (positions of its rear bumper), the
+/// ego starting `gap0_m` behind the lead's start at `v0_m_s`, ending at
+/// `duration_s`; no signals, no connected vehicles, V2X range 500 m.
+pub fn synthetic_scenario(
+    id: &str,
+    lead: Trajectory,
+    v0_m_s: f64,
+    gap0_m: f64,
+    duration_s: f64,
+) -> Scenario {
+    let start = lead.pos.first().copied().unwrap_or(0.0);
+    let mut vehicles = BTreeMap::new();
+    vehicles.insert("lead".to_string(), lead.clone());
+    Scenario {
+        id: id.into(),
+        suite: id.split('/').next().unwrap_or(id).into(),
+        source: PathBuf::new(),
+        lead_id: "lead".into(),
+        lead,
+        lead_length_m: 0.0,
+        vehicles,
+        connected: BTreeSet::new(),
+        signals: vec![],
+        ego_start: EgoStart {
+            time_s: 0.0,
+            pos_m: start - gap0_m,
+            speed_m_s: v0_m_s,
+        },
+        end_time_s: duration_s,
+        v2x_range_m: 500.0,
+        seed: None,
+        provenance: BTreeMap::new(),
+        perturbations: Default::default(),
+    }
 }
 
 /// One control cycle's state and prediction, owned, so a test can borrow a

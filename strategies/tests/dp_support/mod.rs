@@ -5,13 +5,11 @@
 
 use ecoshift_models::plant::{Command, EgoState, Plant};
 use ecoshift_models::prediction::LeadPrediction;
-use ecoshift_models::scenario::{EgoStart, Scenario, Trajectory};
+use ecoshift_models::scenario::{Scenario, Trajectory};
 use ecoshift_models::strategy::{SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::mpc::testbed;
 pub use ecoshift_testkit::vehicle;
-use std::collections::{BTreeMap, BTreeSet};
-use std::path::PathBuf;
 
 /// A scenario whose lead follows `speed(t)` sampled every 0.1 s, the ego starting
 /// `gap0` behind it at `v0`.
@@ -28,29 +26,7 @@ pub fn scenario(duration_s: f64, speed: impl Fn(f64) -> f64, v0: f64, gap0: f64)
         lead.pos.push(pos);
         lead.speed.push(speed(t));
     }
-    let mut vehicles = BTreeMap::new();
-    vehicles.insert("lead".to_string(), lead.clone());
-    Scenario {
-        id: "test/synthetic".into(),
-        suite: "test".into(),
-        source: PathBuf::new(),
-        lead_id: "lead".into(),
-        lead,
-        lead_length_m: 0.0, // positions above are already the rear bumper
-        vehicles,
-        connected: BTreeSet::new(),
-        signals: vec![],
-        ego_start: EgoStart {
-            time_s: 0.0,
-            pos_m: 100.0 - gap0,
-            speed_m_s: v0,
-        },
-        end_time_s: duration_s,
-        v2x_range_m: 500.0,
-        seed: None,
-        provenance: BTreeMap::new(),
-        perturbations: Default::default(),
-    }
+    ecoshift_testkit::synthetic_scenario("test/synthetic", lead, v0, gap0, duration_s)
 }
 
 pub struct Replay {
