@@ -278,6 +278,7 @@ fn in_a_bench_a_crashing_controller_is_a_failed_row_and_the_other_runs_go_on() {
         vehicles: None,
         suites: None,
         predictor: None,
+        safety_filter: None,
         settings,
     };
     exp.strategies.retain(|s| s.kind == StrategyKind::Follower);

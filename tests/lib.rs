@@ -113,6 +113,7 @@ pub fn run_one(
             vehicles: None,
             suites: None,
             predictor: None,
+            safety_filter: None,
             settings,
         },
         predictor,

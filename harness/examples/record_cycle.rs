@@ -9,7 +9,8 @@
 //! cycles at 449.5 .. 452.5 s. Deterministic (the loop and predictor are).
 
 use ecoshift::registry::PredictorKind;
-use ecoshift::sim::{run_closed_loop, LoopSettings};
+use ecoshift::sim::{run_closed_loop_observed, LoopSettings};
+use ecoshift_models::closed_loop::{LoopObserver, PlanTiming};
 use ecoshift_models::recorded::{self, RecordedCycle};
 use ecoshift_models::scenario::manifest::load_scenario;
 use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
@@ -17,19 +18,15 @@ use ecoshift_models::Vehicle;
 use ecoshift_strategies::nmpc::{Nmpc, RelaxedNmpc, RelaxedNmpcSettings};
 use std::path::{Path, PathBuf};
 
+/// Watches the harness loop and keeps every `plan` input its strategy was given.
 struct Recorder {
-    inner: Box<dyn Strategy>,
     seen: Vec<RecordedCycle>,
     scenario: String,
     captured_with: String,
 }
 
-impl Strategy for Recorder {
-    fn prepare(&mut self, input: &PlanInput<'_>) {
-        self.inner.prepare(input)
-    }
-    fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        let cycle = self.seen.len();
+impl LoopObserver for Recorder {
+    fn on_plan(&mut self, cycle: usize, input: &PlanInput<'_>, _: &mut Plan, _: PlanTiming) {
         let rec = RecordedCycle::capture(
             input,
             &self.scenario,
@@ -38,7 +35,6 @@ impl Strategy for Recorder {
             &self.captured_with,
         );
         self.seen.push(rec);
-        self.inner.plan(input)
     }
 }
 
@@ -51,19 +47,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let sc = load_scenario(&root.join(format!("scenarios/{scn}/manifest.toml")))?;
     let veh = Vehicle::load(&root.join(format!("vehicles/{veh_name}.toml")))?;
-    let inner: Box<dyn Strategy> = match strategy.as_str() {
+    let mut inner: Box<dyn Strategy> = match strategy.as_str() {
         "nmpc" => Box::new(Nmpc::default()),
         "relaxed-nmpc" => Box::new(RelaxedNmpc::new(RelaxedNmpcSettings::default())),
         s => return Err(format!("strategy {s}: expected nmpc or relaxed-nmpc").into()),
     };
     let mut rec = Recorder {
-        inner,
         seen: vec![],
         scenario: scn.clone(),
         captured_with: format!("{veh_name} {strategy}"),
     };
     let mut pred = PredictorKind::UkfPw.build(&sc);
-    run_closed_loop(&sc, &veh, &mut rec, pred.as_mut(), &LoopSettings::default());
+    run_closed_loop_observed(
+        &sc,
+        &veh,
+        inner.as_mut(),
+        pred.as_mut(),
+        &LoopSettings::default(),
+        &mut [&mut rec],
+    );
     let at = rec
         .seen
         .iter()

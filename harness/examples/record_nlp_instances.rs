@@ -9,19 +9,19 @@
 //! deterministic (the loop and the predictor are), so re-running reproduces it.
 
 use ecoshift::registry::PredictorKind;
-use ecoshift::sim::{run_closed_loop, LoopSettings};
+use ecoshift::sim::{run_closed_loop_observed, LoopSettings};
+use ecoshift_models::closed_loop::{LoopObserver, PlanTiming};
 use ecoshift_models::recorded::{self, RecordedCycle};
 use ecoshift_models::scenario::manifest::load_scenario;
 use ecoshift_models::scenario::Phase;
-use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
+use ecoshift_models::strategy::{Plan, PlanInput};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::nmpc::Nmpc;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Captures every `plan` input of the wrapped strategy.
-struct Recorder<S> {
-    inner: S,
+/// Watches the harness loop and captures every `plan` input of its strategy.
+struct Recorder {
     seen: Vec<(String, RecordedCycle)>,
     scenario: String,
     captured_with: String,
@@ -50,16 +50,11 @@ fn situation(input: &PlanInput<'_>) -> &'static str {
     }
 }
 
-impl<S: Strategy> Strategy for Recorder<S> {
-    fn prepare(&mut self, input: &PlanInput<'_>) {
-        self.inner.prepare(input)
-    }
-    fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
+impl LoopObserver for Recorder {
+    fn on_plan(&mut self, cycle: usize, input: &PlanInput<'_>, _: &mut Plan, _: PlanTiming) {
         let sit = situation(input);
-        let cycle = self.seen.len();
         let rec = RecordedCycle::capture(input, &self.scenario, cycle, sit, &self.captured_with);
         self.seen.push((sit.into(), rec));
-        self.inner.plan(input)
     }
 }
 
@@ -83,8 +78,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (scn, veh_name, cycles, per_label) in runs {
         let sc = load_scenario(&root.join(format!("scenarios/{scn}/manifest.toml")))?;
         let veh = Vehicle::load(&root.join(format!("vehicles/{veh_name}.toml")))?;
+        let mut nmpc = Nmpc::default();
         let mut rec = Recorder {
-            inner: Nmpc::default(),
             seen: vec![],
             scenario: scn.into(),
             captured_with: format!("{veh_name} nmpc"),
@@ -94,7 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             max_cycles: Some(cycles),
             ..Default::default()
         };
-        run_closed_loop(&sc, &veh, &mut rec, pred.as_mut(), &ls);
+        run_closed_loop_observed(&sc, &veh, &mut nmpc, pred.as_mut(), &ls, &mut [&mut rec]);
         let mut by_label: BTreeMap<String, Vec<RecordedCycle>> = BTreeMap::new();
         for (l, r) in rec.seen {
             by_label.entry(l).or_default().push(r);

@@ -6,42 +6,17 @@ use crate::registry::PredictorKind;
 use crate::sim::{run_closed_loop, LoopSettings};
 use anyhow::{bail, Result};
 use ecoshift_models::scenario::Scenario;
-use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
 use ecoshift_models::Vehicle;
-use ecoshift_strategies::export::{our_result, Instance, OurResult, FORMAT_VERSION};
+use ecoshift_strategies::export::{our_result, Instance, FORMAT_VERSION};
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::MpcSettings;
 use std::collections::BTreeMap;
 
-/// Wraps `miqp` and keeps the problem and result of one cycle.
-struct Capture {
-    inner: Miqp,
-    cycle: usize,
-    at: usize,
-    got: Option<(ecoshift_strategies::milp::Problem, OurResult)>,
-}
-
-impl Strategy for Capture {
-    fn prepare(&mut self, input: &PlanInput<'_>) {
-        self.inner.prepare(input);
-    }
-    fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        let plan = self.inner.plan(input);
-        if self.cycle == self.at {
-            if let (Some(mp), Some(outcome)) =
-                (self.inner.last_problem(), self.inner.last_outcome())
-            {
-                // The branch-and-bound's own outcome: its status, and the bound
-                // beside the gap it certifies.
-                self.got = Some((mp.problem.clone(), our_result(outcome)));
-            }
-        }
-        self.cycle += 1;
-        plan
-    }
-}
-
 /// Runs `miqp` in closed loop up to `cycle` (0-based) and returns that cycle's instance.
+///
+/// The loop stops after `cycle`, so the problem and outcome `miqp` keeps of its
+/// latest `plan` call are that cycle's: nothing calls the strategy after it
+/// (`miqp` has no `finish`). No wrapper around the strategy is needed.
 pub fn capture_instance(
     sc: &Scenario,
     vehicle: &Vehicle,
@@ -50,19 +25,22 @@ pub fn capture_instance(
     cycle: usize,
 ) -> Result<Instance> {
     let formulation = settings.formulation.label();
-    let mut cap = Capture {
-        inner: Miqp::new(settings),
-        cycle: 0,
-        at: cycle,
-        got: None,
-    };
+    let mut miqp = Miqp::new(settings);
     let mut pred = predictor.build(sc);
     let ls = LoopSettings {
         max_cycles: Some(cycle + 1),
         ..LoopSettings::default()
     };
-    let trace = run_closed_loop(sc, vehicle, &mut cap, pred.as_mut(), &ls);
-    let Some((problem, ours)) = cap.got else {
+    let trace = run_closed_loop(sc, vehicle, &mut miqp, pred.as_mut(), &ls);
+    // Fewer cycles: the scenario ended first, and `miqp`'s latest problem is an
+    // earlier cycle's.
+    let got = (trace.cycles.len() > cycle)
+        .then(|| miqp.last_problem().zip(miqp.last_outcome()))
+        .flatten()
+        // The branch-and-bound's own outcome: its status, and the bound beside
+        // the gap it certifies.
+        .map(|(mp, outcome)| (mp.problem.clone(), our_result(outcome)));
+    let Some((problem, ours)) = got else {
         bail!(
             "{}: the run has only {} control cycles (asked for cycle {cycle})",
             sc.id,

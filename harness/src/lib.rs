@@ -6,6 +6,7 @@
 //!   and IDM fallback, safety filter, recorded steps and cycles).
 //! * [`metrics`]: per-run energy, safety, comfort and solve-time statistics.
 //! * [`registry`]: strategy and predictor names to implementations.
+//! * [`results`]: the results folder's files, run keys and the per-run row.
 //! * [`experiment`], [`runner`]: experiments as data, resumable parallel runs;
 //!   [`resume`] (which runs' files can be trusted), [`lock`] (one bench per experiment).
 //! * [`shard`], [`slurm`]: sharded benches and Slurm job-array scripts.
@@ -28,6 +29,7 @@ pub mod prediction_eval;
 pub mod provenance;
 pub mod registry;
 pub mod report;
+pub mod results;
 pub mod resume;
 pub mod runner;
 pub mod safety;

@@ -1,29 +1,15 @@
 //! Runs an experiment's matrix: resumable by run key, parallel over runs, and
-//! failures recorded as rows rather than crashes.
-//!
-//! Layout under `results/<experiment>/`:
-//! * `runs/<key>/steps.parquet`, `runs/<key>/cycles.parquet`, then
-//!   `runs/<key>/summary.json` last: a run is complete iff its summary exists
-//!   and vouches for its tables ([`crate::resume`]), so an interrupted bench
-//!   loses only the runs in flight and a damaged run is redone;
-//! * `runs.parquet` / `runs.csv` and `cycles.parquet` / `cycles.csv`, gathered
-//!   from the per-run files after every bench;
-//! * `experiment.toml` (the exact configuration), `provenance.json` and
-//!   `figure_inputs.json` (what the report draws besides the runs, [`crate::figure_inputs`]);
-//! * with `--shard K/N` ([`crate::shard`]), only that shard's `runs/<key>/` and
-//!   `shards/<K>-of-<N>.json` (its keys, host, job, whether it finished): the
-//!   gathered tables come from [`gather_experiment`] (`bench --gather`), which
-//!   refuses to gather with runs missing unless told to.
-//!
-//! Each run is single-threaded inside, so solve times stay comparable; runs are
-//! spread over a rayon pool (`--jobs`).
+//! failures recorded as rows rather than crashes. Where each file goes is
+//! [`crate::results`]; each run is single-threaded inside, so solve times stay
+//! comparable; runs are spread over a rayon pool (`--jobs`).
 
-use crate::experiment::{Experiment, StrategySpec};
+use crate::experiment::Experiment;
 use crate::metrics::{compute, RunMetrics};
 use crate::registry::PredictorKind;
 use crate::sim::{run_closed_loop, CycleRecord, LoopSettings};
-use crate::sweep::{variants, VehicleVariant};
+use crate::sweep::variants;
 use crate::table::{rows_to_df, write_csv, write_json};
+pub use crate::results::{overrides_json, Paths, RunRow, RunSpec};
 use anyhow::{bail, Context, Result};
 use ecoshift_models::scenario::{manifest, Scenario};
 use ecoshift_models::strategy::Artifact;
@@ -31,139 +17,9 @@ use ecoshift_models::vehicle_override::{load_with_overrides, FieldOverride};
 use ecoshift_models::Vehicle;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-/// Where the repository's data lives (the workspace root by default).
-#[derive(Debug, Clone)]
-pub struct Paths {
-    /// Inputs: vehicles/, scenarios/, experiments/.
-    pub root: PathBuf,
-    /// Outputs: results/ and reports/ go under here (normally `root`).
-    pub out: PathBuf,
-}
-
-impl Paths {
-    pub fn new(root: PathBuf) -> Self {
-        Paths {
-            out: root.clone(),
-            root,
-        }
-    }
-    pub fn scenarios(&self) -> PathBuf {
-        self.root.join("scenarios")
-    }
-    pub fn vehicle(&self, name: &str) -> PathBuf {
-        let p = PathBuf::from(name);
-        if p.extension().is_some_and(|e| e == "toml") {
-            p
-        } else {
-            self.root.join("vehicles").join(format!("{name}.toml"))
-        }
-    }
-    /// Where every experiment's results go.
-    pub fn results_root(&self) -> PathBuf {
-        self.out.join("results")
-    }
-    /// Where every experiment's report goes.
-    pub fn reports_root(&self) -> PathBuf {
-        self.out.join("reports")
-    }
-    pub fn results(&self, exp: &str) -> PathBuf {
-        self.results_root().join(exp)
-    }
-    pub fn reports(&self, exp: &str) -> PathBuf {
-        self.reports_root().join(exp)
-    }
-    pub fn experiment(&self, name: &str) -> PathBuf {
-        self.root.join("experiments").join(format!("{name}.toml"))
-    }
-}
-
-/// One cell of the experiment matrix.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct RunSpec {
-    pub scenario: String,
-    pub scenario_path: PathBuf,
-    pub vehicle: String,
-    pub strategy: StrategySpec,
-    pub predictor: PredictorKind,
-    pub seed: u64,
-    pub loop_settings: LoopSettings,
-    /// Set when `vehicle` is a sweep variant: its base file and overrides.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub variant: Option<VehicleVariant>,
-}
-
-impl RunSpec {
-    /// The vehicle file's name (the base of a sweep variant).
-    pub fn vehicle_file(&self) -> &str {
-        self.variant.as_ref().map_or(&self.vehicle, |v| &v.base)
-    }
-    /// The sweep overrides applied to the vehicle file (none for a plain vehicle).
-    pub fn overrides(&self) -> &[FieldOverride] {
-        self.variant.as_ref().map_or(&[], |v| &v.overrides)
-    }
-
-    /// Hash of everything that determines the result besides the key's names:
-    /// strategy settings, loop settings and the vehicle file's bytes.
-    pub fn settings_hash(&self, paths: &Paths) -> String {
-        let mut h = Sha256::new();
-        h.update(serde_json::to_string(&self.strategy.settings).unwrap_or_default());
-        h.update(serde_json::to_string(&self.loop_settings).unwrap_or_default());
-        h.update(std::fs::read(paths.vehicle(self.vehicle_file())).unwrap_or_default());
-        // Only variants hash their overrides, so plain runs keep their old keys.
-        if !self.overrides().is_empty() {
-            h.update(serde_json::to_string(self.overrides()).unwrap_or_default());
-        }
-        format!("{:x}", h.finalize())[..10].to_owned()
-    }
-    pub fn key(&self, paths: &Paths) -> String {
-        format!(
-            "{}__{}-{}__{}__{}__s{}__{}",
-            self.scenario.replace('/', "+"),
-            self.strategy.kind.name(),
-            self.strategy.preset,
-            self.vehicle,
-            self.predictor.name(),
-            self.seed,
-            self.settings_hash(paths)
-        )
-    }
-}
-
-/// The per-run results row (fixed schema: identity, outcome, metrics).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct RunRow {
-    pub experiment: String,
-    pub key: String,
-    pub scenario: String,
-    pub suite: String,
-    pub strategy: String,
-    pub preset: String,
-    pub vehicle: String,
-    /// The vehicle file a sweep variant is built from (= `vehicle` otherwise).
-    #[serde(default)]
-    pub vehicle_base: String,
-    /// The exact sweep overrides of this run as JSON `{field: value}` (`{}` if none).
-    #[serde(default)]
-    pub overrides: String,
-    pub predictor: String,
-    /// The strategy or predictor read the true future.
-    pub oracle: bool,
-    pub seed: u64,
-    pub settings_hash: String,
-    pub ok: bool,
-    pub error: String,
-    pub wall_s: f64,
-    /// The loop's safety filter was on (`[loop] safety_filter`).
-    #[serde(default)]
-    pub safety_filter: bool,
-    #[serde(flatten)]
-    pub metrics: RunMetrics,
-}
 
 pub fn expand(exp: &Experiment, paths: &Paths) -> Result<Vec<RunSpec>> {
     let mut scen = Vec::new();
@@ -355,18 +211,6 @@ pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> 
             failed(row, format!("panic: {msg}"), &spec.loop_settings)
         }
     }
-}
-
-/// `{field: value}` as one JSON object, keys sorted (a string column in the tables).
-pub fn overrides_json(o: &[FieldOverride]) -> String {
-    let map: serde_json::Map<String, serde_json::Value> = o
-        .iter()
-        .map(|o| {
-            let v = serde_json::to_value(&o.value).unwrap_or(serde_json::Value::Null);
-            (o.field.clone(), v)
-        })
-        .collect();
-    serde_json::Value::Object(map).to_string()
 }
 
 /// A failed run is a row charged the time limit, never dropped.

@@ -158,6 +158,22 @@ pub fn run_closed_loop(
     predictor: &mut dyn Predictor,
     settings: &LoopSettings,
 ) -> RunTrace {
+    run_closed_loop_observed(sc, vehicle, strategy, predictor, settings, &mut [])
+}
+
+/// [`run_closed_loop`], with `watchers` shown every cycle's input and plan, every
+/// command and every plant step after the harness's own observer (plan check,
+/// safety filter, the recorded tables), in order.
+/// They only watch ([`closed_loop::Observers`]): the trace is the same with or
+/// without them.
+pub fn run_closed_loop_observed(
+    sc: &Scenario,
+    vehicle: &Vehicle,
+    strategy: &mut dyn Strategy,
+    predictor: &mut dyn Predictor,
+    settings: &LoopSettings,
+    watchers: &mut [&mut dyn LoopObserver],
+) -> RunTrace {
     let gear0 = crate::registry::initial_gear(vehicle, sc.ego_start.speed_m_s);
     let spec = LoopSpec {
         grid: settings.grid(),
@@ -181,7 +197,10 @@ pub fn run_closed_loop(
         strategy,
         &mut |obs, g| predictor.predict(obs, g.horizon_s, g.dt_s),
         &spec,
-        &mut recorder,
+        &mut closed_loop::Observers {
+            lead: &mut recorder,
+            watchers,
+        },
     );
     RunTrace {
         start: spec.start,
@@ -291,4 +310,94 @@ pub fn plan_is_usable(plan: &Plan, n_gears: usize) -> bool {
             .chain(&plan.friction_brake_n)
             .all(|v| v.is_finite())
         && plan.gear.iter().all(|&g| g < n_gears)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::registry::{PredictorKind, StrategyKind};
+    use ecoshift_models::scenario::manifest::load_scenario;
+    use std::path::PathBuf;
+
+    /// Watches a run and tries to change it at every turn: a plan it wipes, a
+    /// command it replaces by full throttle.
+    #[derive(Default)]
+    struct Meddler {
+        cycles: Vec<(usize, f64)>,
+        commands: usize,
+        steps: Vec<(f64, bool)>,
+    }
+
+    impl LoopObserver for Meddler {
+        fn on_plan(&mut self, cycle: usize, input: &PlanInput<'_>, plan: &mut Plan, _: PlanTiming) {
+            self.cycles.push((cycle, input.ego.time_s));
+            plan.accel_m_s2.fill(3.0);
+        }
+        fn on_command(&mut self, _: &EgoState, c: &Command, _: f64) -> Option<Command> {
+            self.commands += 1;
+            Some(Command {
+                accel_m_s2: 3.0,
+                ..*c
+            })
+        }
+        fn on_step(&mut self, _: &EgoState, step: &StepRecord, replaced: bool) {
+            self.steps.push((step.time_s, replaced));
+        }
+    }
+
+    /// The follower behind an emergency brake with the safety filter on, so the
+    /// harness's own observer does replace commands; `watchers` watch.
+    fn run(watchers: &mut [&mut dyn LoopObserver]) -> RunTrace {
+        let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+        let sc =
+            load_scenario(&repo.join("scenarios/stress/emergency-brake/manifest.toml")).unwrap();
+        let veh = Vehicle::load(&repo.join("vehicles/three-speed.toml")).unwrap();
+        let ls = LoopSettings {
+            safety_filter: true,
+            ..LoopSettings::default()
+        };
+        let mut strategy = StrategyKind::Follower
+            .build(&toml::Table::new(), &ls.grid())
+            .unwrap();
+        let mut pred = PredictorKind::ConstantSpeed.build(&sc);
+        run_closed_loop_observed(&sc, &veh, strategy.as_mut(), pred.as_mut(), &ls, watchers)
+    }
+
+    /// Everything in the trace but the wall-clock timings, exactly (`{:?}` prints
+    /// every f64 so that it reads back to the same value).
+    fn untimed(t: &RunTrace) -> String {
+        let cycles: Vec<CycleRecord> = t
+            .cycles
+            .iter()
+            .map(|c| CycleRecord {
+                build_s: 0.0,
+                solve_s: 0.0,
+                ..c.clone()
+            })
+            .collect();
+        format!("{:?} {:?} {cycles:?} {:?}", t.start, t.steps, t.fault)
+    }
+
+    #[test]
+    fn a_watcher_sees_every_cycle_and_step_and_changes_nothing() {
+        let alone = run(&mut []);
+        let (mut a, mut b) = (Meddler::default(), Meddler::default());
+        let watched = run(&mut [&mut a, &mut b]);
+        assert_eq!(untimed(&watched), untimed(&alone));
+        assert!(
+            alone.steps.iter().any(|s| s.safety_override),
+            "the filter never acted: the test would not show that watchers cannot replace"
+        );
+        for w in [&a, &b] {
+            let cycles: Vec<_> = alone.cycles.iter().map(|c| (c.cycle, c.time_s)).collect();
+            assert_eq!(w.cycles, cycles);
+            let steps: Vec<_> = alone
+                .steps
+                .iter()
+                .map(|s| (s.step.time_s, s.safety_override))
+                .collect();
+            assert_eq!(w.steps, steps);
+            assert_eq!(w.commands, alone.steps.len());
+        }
+    }
 }

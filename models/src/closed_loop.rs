@@ -12,7 +12,9 @@
 //! (`ecoshift::sim`: the plan check and IDM fallback, the safety filter, the
 //! recorded tables) and the strategies' synthetic loop (`mpc::testbed`: each
 //! cycle's input kept for benchmarks) are two observers of this one loop, so
-//! they cannot drift apart.
+//! they cannot drift apart. Anything else that wants to see a run (a recorder
+//! of plan inputs, a timer) watches it beside the run's own observer
+//! ([`Observers`]) rather than wrapping the strategy.
 
 use crate::grid::{Grid, LoopGrid};
 use crate::plant::{Command, EgoState, Plant, StepRecord};
@@ -70,6 +72,56 @@ pub trait LoopObserver {
     /// One plant step from `before`; `replaced` if `on_command` replaced its command.
     fn on_step(&mut self, before: &EgoState, step: &StepRecord, replaced: bool) {
         let _ = (before, step, replaced);
+    }
+}
+
+/// One observer that drives the run and others that only watch it, as one
+/// [`LoopObserver`]: the run's own observer first, then the watchers in order.
+///
+/// A run's results must not depend on who watches it (recording the inputs a
+/// strategy was given, timing its solves), so only `lead` may change what the
+/// plant does. The watchers are told what is applied, not asked:
+/// - `on_plan`: they see the plan as `lead` left it (e.g. the harness's IDM
+///   fallback), through a copy, so a watcher that writes to it changes nothing;
+/// - `on_command`: only `lead`'s replacement counts. The watchers are then shown
+///   the command the plant will apply (the replacement, or the plan's), and what
+///   they return is ignored. "First `Some` wins" would let a watcher replace a
+///   command whenever `lead` does not (every step without a safety filter);
+/// - `on_step`: everyone sees the step, with `replaced` as `lead` decided it.
+pub struct Observers<'o, 'w> {
+    pub lead: &'o mut dyn LoopObserver,
+    pub watchers: &'o mut [&'w mut dyn LoopObserver],
+}
+
+impl LoopObserver for Observers<'_, '_> {
+    fn on_plan(
+        &mut self,
+        cycle: usize,
+        input: &PlanInput<'_>,
+        plan: &mut Plan,
+        timing: PlanTiming,
+    ) {
+        self.lead.on_plan(cycle, input, plan, timing);
+        for w in self.watchers.iter_mut() {
+            let mut shown = plan.clone();
+            w.on_plan(cycle, input, &mut shown, timing);
+        }
+    }
+
+    fn on_command(&mut self, before: &EgoState, command: &Command, dt_s: f64) -> Option<Command> {
+        let replacement = self.lead.on_command(before, command, dt_s);
+        let applied = replacement.as_ref().unwrap_or(command);
+        for w in self.watchers.iter_mut() {
+            let _ignored = w.on_command(before, applied, dt_s);
+        }
+        replacement
+    }
+
+    fn on_step(&mut self, before: &EgoState, step: &StepRecord, replaced: bool) {
+        self.lead.on_step(before, step, replaced);
+        for w in self.watchers.iter_mut() {
+            w.on_step(before, step, replaced);
+        }
     }
 }
 

@@ -8,31 +8,72 @@
 //! the recorded lead of `paper-sumo/run-01`. Speed is judged by criterion
 //! benchmarks; this prints figures for the report.
 
+use ecoshift_models::closed_loop::{self, LoopObserver, PlanTiming};
+use ecoshift_models::grid::LoopGrid;
+use ecoshift_models::plant::{EgoState, StepRecord};
+use ecoshift_models::prediction::Observation;
 use ecoshift_models::scenario::manifest::load_scenario;
+use ecoshift_models::scenario::Scenario;
 use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::enumerate::Enum;
 use ecoshift_strategies::miqp::Miqp;
-use ecoshift_strategies::mpc::testbed::closed_loop;
+use ecoshift_strategies::mpc::testbed::truth_prediction;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::time::Instant;
 
-struct Timed<S> {
-    inner: S,
-    times: Vec<f64>,
+/// Watches the loop on one scenario: each cycle's `plan()` wall time (the loop
+/// times it), state and plan, and each plant step's energy and true gap.
+struct Timer<'a> {
+    sc: &'a Scenario,
+    times_ms: Vec<f64>,
+    cycles: Vec<(EgoState, Plan)>,
+    energy_j: f64,
+    min_gap_m: f64,
 }
-impl<S: Strategy> Strategy for Timed<S> {
-    fn prepare(&mut self, input: &PlanInput<'_>) {
-        self.inner.prepare(input)
+
+impl LoopObserver for Timer<'_> {
+    fn on_plan(&mut self, _: usize, input: &PlanInput<'_>, plan: &mut Plan, t: PlanTiming) {
+        self.times_ms.push(t.solve_s * 1e3);
+        self.cycles.push((input.ego, plan.clone()));
     }
-    fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        let t = Instant::now();
-        let p = self.inner.plan(input);
-        self.times.push(t.elapsed().as_secs_f64() * 1e3);
-        p
+    fn on_step(&mut self, _: &EgoState, step: &StepRecord, _: bool) {
+        self.energy_j += step.energy_j;
+        let (lead_pos, _) = self.sc.lead.at(step.time_s);
+        self.min_gap_m = self.min_gap_m.min(lead_pos - step.pos_m);
     }
+}
+
+/// The mpc testbed's loop (`testbed::closed_loop`: the paper's grid, gear 0, the
+/// lead at constant speed from its truth, whole control periods of `dur` s, a 1 s
+/// budget), run directly so that a [`Timer`] can watch it. Returns the timer and
+/// the distance driven [m].
+fn timed_loop<'a>(
+    veh: &Vehicle,
+    sc: &'a Scenario,
+    s: &mut dyn Strategy,
+    dur: f64,
+) -> (Timer<'a>, f64) {
+    let g = LoopGrid::PAPER;
+    let periods = (dur / g.control_period_s).floor();
+    let spec = closed_loop::LoopSpec {
+        grid: g,
+        start: closed_loop::start_state(sc, veh, 0),
+        end_time_s: sc.ego_start.time_s + periods * g.control_period_s,
+        max_cycles: None,
+        time_limit_s: 1.0,
+    };
+    let mut timer = Timer {
+        sc,
+        times_ms: vec![],
+        cycles: vec![],
+        energy_j: 0.0,
+        min_gap_m: f64::INFINITY,
+    };
+    let mut predict = |obs: &Observation, _| truth_prediction(sc, obs.time_s);
+    let end = closed_loop::run(sc, veh, s, &mut predict, &spec, &mut timer);
+    (timer, end.pos_m - spec.start.pos_m)
 }
 
 fn pct(v: &[f64], q: f64) -> f64 {
@@ -41,63 +82,55 @@ fn pct(v: &[f64], q: f64) -> f64 {
     s[((s.len() - 1) as f64 * q).round() as usize]
 }
 
-fn run<S: Strategy>(name: &str, veh: &Vehicle, s: S, dur: f64) {
+fn run<S: Strategy>(name: &str, veh: &Vehicle, mut s: S, dur: f64) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let runs = std::env::var("RUNS").unwrap_or_else(|_| "paper-sumo/run-01".into());
-    let mut t = Timed {
-        inner: s,
-        times: vec![],
-    };
+    let mut times = vec![];
     let mut counts = BTreeMap::new();
     let (mut iters, mut qp_iters, mut fallbacks, mut shifts) = (vec![], vec![], 0.0, 0);
     let (mut energy_j, mut dist_m, mut min_gap) = (0.0, 0.0, f64::INFINITY);
     for run in runs.split(',') {
         let sc = load_scenario(&root.join(format!("scenarios/{run}/manifest.toml")))
             .unwrap_or_else(|e| panic!("{run}: {e}"));
-        let r = closed_loop(veh, &sc, &mut t, dur, 1.0);
-        for c in &r.cycles {
-            *counts.entry(c.plan.status.as_str()).or_insert(0) += 1;
-            if c.plan.status.as_str() != "optimal" {
-                let x = |k: &str| c.plan.stats.extra.get(k).copied().unwrap_or(f64::NAN);
+        let (r, distance_m) = timed_loop(veh, &sc, &mut s, dur);
+        times.extend_from_slice(&r.times_ms);
+        for (ego, plan) in &r.cycles {
+            *counts.entry(plan.status.as_str()).or_insert(0) += 1;
+            if plan.status.as_str() != "optimal" {
+                let x = |k: &str| plan.stats.extra.get(k).copied().unwrap_or(f64::NAN);
                 eprintln!(
                     "  {run} t={:.1} s: {} after {} SQP iterations (sqp_status {}, violation {:.2e})",
-                    c.ego.time_s,
-                    c.plan.status.as_str(),
-                    c.plan.stats.iterations,
+                    ego.time_s,
+                    plan.status.as_str(),
+                    plan.stats.iterations,
                     x("sqp_status"),
                     x("sqp_violation")
                 );
             }
-            iters.push(c.plan.stats.iterations as f64);
-            let qp = c.plan.stats.extra.get("qp_iterations").copied();
+            iters.push(plan.stats.iterations as f64);
+            let qp = plan.stats.extra.get("qp_iterations").copied();
             qp_iters.push(qp.unwrap_or(f64::NAN));
-            fallbacks += c
-                .plan
-                .stats
-                .extra
-                .get("qp_fallbacks")
-                .copied()
-                .unwrap_or(0.0);
+            fallbacks += plan.stats.extra.get("qp_fallbacks").copied().unwrap_or(0.0);
         }
         // Shifts: changes of the gear the plant ran (the plans' first second).
         let ran: Vec<usize> = r
             .cycles
             .iter()
-            .flat_map(|c| c.plan.gear.iter().take(5).copied())
+            .flat_map(|(_, plan)| plan.gear.iter().take(5).copied())
             .collect();
         shifts += ran.windows(2).filter(|w| w[0] != w[1]).count();
         energy_j += r.energy_j;
-        dist_m += r.distance_m;
+        dist_m += distance_m;
         min_gap = min_gap.min(r.min_gap_m);
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     println!(
         "{name:28} {} cycles: plan p50 {:7.2} ms p95 {:7.2} p99 {:7.2} max {:7.2} ms | SQP it mean {:.1} p95 {:.0} | QP it/cycle {:.0}, fallbacks {fallbacks} | {:.2} Wh/km, {shifts} shifts | min gap {:.2} m | {counts:?}",
-        t.times.len(),
-        pct(&t.times, 0.5),
-        pct(&t.times, 0.95),
-        pct(&t.times, 0.99),
-        pct(&t.times, 1.0),
+        times.len(),
+        pct(&times, 0.5),
+        pct(&times, 0.95),
+        pct(&times, 0.99),
+        pct(&times, 1.0),
         mean(&iters),
         pct(&iters, 0.95),
         mean(&qp_iters),

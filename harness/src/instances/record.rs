@@ -11,11 +11,12 @@
 use super::classify::{classify, SITUATIONS};
 use crate::registry::{PredictorKind, StrategyKind};
 use crate::runner::Paths;
-use crate::sim::{run_closed_loop, LoopSettings};
+use crate::sim::{run_closed_loop_observed, LoopSettings};
 use anyhow::{anyhow, bail, Result};
+use ecoshift_models::closed_loop::{LoopObserver, PlanTiming};
 use ecoshift_models::recorded::{self, RecordedCycle};
 use ecoshift_models::scenario::manifest;
-use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
+use ecoshift_models::strategy::{Plan, PlanInput};
 use ecoshift_models::Vehicle;
 use rayon::prelude::*;
 use std::path::Path;
@@ -33,24 +34,18 @@ const STRATEGY: StrategyKind = StrategyKind::Nmpc;
 const VEHICLE: &str = "single-speed";
 const PREDICTOR: PredictorKind = PredictorKind::UkfPw;
 
-/// Wraps the loop's strategy and keeps every input it was given.
+/// Watches the loop and keeps every input its strategy was given, labelled.
 struct Tap {
-    inner: Box<dyn Strategy>,
     scenario: String,
     seen: Vec<RecordedCycle>,
 }
 
-impl Strategy for Tap {
-    fn prepare(&mut self, input: &PlanInput<'_>) {
-        self.inner.prepare(input);
-    }
-    fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        let cycle = self.seen.len();
+impl LoopObserver for Tap {
+    fn on_plan(&mut self, cycle: usize, input: &PlanInput<'_>, _: &mut Plan, _: PlanTiming) {
         let situation = classify(&input.ego, input.lead, input.signals);
         let with = format!("{} {VEHICLE} {}", STRATEGY.name(), PREDICTOR.name());
         let rec = RecordedCycle::capture(input, &self.scenario, cycle, situation, &with);
         self.seen.push(rec);
-        self.inner.plan(input)
     }
 }
 
@@ -65,15 +60,22 @@ fn capture(paths: &Paths, scenario: &str, vehicle: &Vehicle) -> Result<Vec<Recor
     };
     let sc = manifest::load_scenario(path)?;
     let loop_settings = LoopSettings::default();
+    let mut strategy = STRATEGY
+        .build(&toml::Table::new(), &loop_settings.grid())
+        .map_err(|e| anyhow!(e))?;
     let mut tap = Tap {
-        inner: STRATEGY
-            .build(&toml::Table::new(), &loop_settings.grid())
-            .map_err(|e| anyhow!(e))?,
         scenario: id.clone(),
         seen: vec![],
     };
     let mut pred = PREDICTOR.build(&sc);
-    run_closed_loop(&sc, vehicle, &mut tap, pred.as_mut(), &loop_settings);
+    run_closed_loop_observed(
+        &sc,
+        vehicle,
+        strategy.as_mut(),
+        pred.as_mut(),
+        &loop_settings,
+        &mut [&mut tap],
+    );
     Ok(tap.seen)
 }
 

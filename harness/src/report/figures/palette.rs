@@ -103,6 +103,8 @@ fn known_shade(kind: StrategyKind, preset: &str) -> Option<usize> {
         (K::Miqp, "hull") => 5,
         (K::RelaxedNmpc | K::Enum, "shift-aware") => 1,
         (K::Dp, "shift-penalty") => 1,
+        // The stress suite's counterfactual without the safety filter.
+        (_, "unfiltered") => 1,
         (K::External, "casadi-nmpc") => 1,
         (K::External, "hello-time-gap") => 2,
         _ => return None,
