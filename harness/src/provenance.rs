@@ -1,6 +1,6 @@
 //! Where a result came from: commit, machine, time.
 
-use crate::runner::Paths;
+use crate::results::Paths;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -6,7 +6,7 @@
 //! damaged copy, a hand edit): such a run is redone, with a warning naming the file.
 //! Summaries from before `files` existed are checked by reading their tables.
 
-use crate::runner::RunRow;
+use crate::results::{file, RunRow};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -56,7 +56,7 @@ pub type FileDigests = BTreeMap<String, String>;
 /// Checks a gathered table against `tables.json` (written by the gather); a
 /// folder without `tables.json` (gathered before it existed) is not checked.
 pub fn check_gathered(dir: &Path, name: &str) -> anyhow::Result<()> {
-    let index = dir.join("tables.json");
+    let index = dir.join(file::TABLES);
     let Ok(text) = std::fs::read(&index) else {
         return Ok(());
     };
@@ -78,7 +78,7 @@ pub fn check_gathered(dir: &Path, name: &str) -> anyhow::Result<()> {
 
 /// Checks the run in `dir`, whose key must be `key`.
 pub fn check_run(dir: &Path, key: &str) -> RunState {
-    let summary = dir.join("summary.json");
+    let summary = dir.join(file::SUMMARY);
     let text = match std::fs::read(&summary) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return RunState::Missing,
@@ -141,7 +141,7 @@ pub fn check_run(dir: &Path, key: &str) -> RunState {
                 Err(e) => Some(format!("{}: {e}", f.display())),
             }
         }),
-        None => ["steps.parquet", "cycles.parquet"]
+        None => [file::STEPS_PARQUET, file::CYCLES_PARQUET]
             .iter()
             .map(|n| dir.join(n))
             .filter(|f| row.ok || f.exists())

@@ -6,17 +6,22 @@
 use crate::experiment::Experiment;
 use crate::metrics::{compute, RunMetrics};
 use crate::registry::PredictorKind;
+use crate::results::{file, write_expected_runs, ResultsDir, RunDir};
 use crate::sim::{run_closed_loop, CycleRecord, LoopSettings};
 use crate::sweep::variants;
 use crate::table::{rows_to_df, write_csv, write_json};
-pub use crate::results::{overrides_json, Paths, RunRow, RunSpec};
+// Until every caller names crate::results (issue 29).
+pub use crate::results::{
+    overrides_json, read_expected_runs, Paths, RunRow, RunSpec, EXPECTED_RUNS_FILE as EXPECTED_RUNS,
+};
+pub use crate::shard::estimated_costs;
 use anyhow::{bail, Context, Result};
 use ecoshift_models::scenario::{manifest, Scenario};
 use ecoshift_models::strategy::Artifact;
 use ecoshift_models::vehicle_override::{load_with_overrides, FieldOverride};
 use ecoshift_models::Vehicle;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -237,16 +242,15 @@ fn failed(mut row: RunRow, error: String, ls: &LoopSettings) -> RunOutput {
 }
 
 pub fn run_dir(paths: &Paths, exp: &str, key: &str) -> PathBuf {
-    paths.results(exp).join("runs").join(key)
+    ResultsDir::new(paths, exp).run(key).path().to_owned()
 }
 
 /// Writes a run's tables, then its `summary.json` naming their SHA-256
 /// ([`crate::resume`]). A rerun first removes the old summary, so a kill while the
 /// new tables are written leaves the run incomplete, never half old, half new.
 pub fn write_run(dir: &Path, out: &RunOutput) -> Result<()> {
-    let summary = dir.join("summary.json");
-    for stale in ["summary.json", "steps.parquet", "cycles.parquet"] {
-        let f = dir.join(stale);
+    let run = RunDir::at(dir);
+    for f in [run.summary(), run.steps(), run.cycles()] {
         match std::fs::remove_file(&f) {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
@@ -263,10 +267,10 @@ pub fn write_run(dir: &Path, out: &RunOutput) -> Result<()> {
                 step: s,
             })
             .collect();
-        let steps = dir.join("steps.parquet");
+        let steps = run.steps();
         let bytes = crate::table::encode_parquet(&steps, &mut rows_to_df(&rows)?)?;
         crate::table::write_atomic(&steps, &bytes)?;
-        files.insert("steps.parquet".into(), crate::resume::digest(&bytes));
+        files.insert(file::STEPS_PARQUET.into(), crate::resume::digest(&bytes));
         let rows: Vec<_> = out
             .cycles
             .iter()
@@ -275,10 +279,10 @@ pub fn write_run(dir: &Path, out: &RunOutput) -> Result<()> {
                 cycle: c,
             })
             .collect();
-        let cycles = dir.join("cycles.parquet");
+        let cycles = run.cycles();
         let bytes = crate::table::encode_parquet(&cycles, &mut rows_to_df(&rows)?)?;
         crate::table::write_atomic(&cycles, &bytes)?;
-        files.insert("cycles.parquet".into(), crate::resume::digest(&bytes));
+        files.insert(file::CYCLES_PARQUET.into(), crate::resume::digest(&bytes));
     }
     for a in &out.artifacts {
         // Plain names only: a strategy never writes outside its run's folder.
@@ -289,11 +293,11 @@ pub fn write_run(dir: &Path, out: &RunOutput) -> Result<()> {
                 a.name
             );
         }
-        crate::table::write_atomic(&dir.join(&a.name), &a.bytes)?;
+        crate::table::write_atomic(&run.file(&a.name), &a.bytes)?;
         files.insert(a.name.clone(), crate::resume::digest(&a.bytes));
     }
     write_json(
-        &summary,
+        &run.summary(),
         &SummaryFile {
             row: &out.row,
             files,
@@ -347,7 +351,7 @@ struct CycleOut<'a> {
 /// [`crate::resume::check_run`] is an error naming the file (a report must not
 /// show damaged numbers); a run without a summary is skipped.
 pub fn read_summaries(paths: &Paths, exp: &str) -> Result<Vec<RunRow>> {
-    let dir = paths.results(exp).join("runs");
+    let dir = ResultsDir::new(paths, exp).runs();
     let mut rows = Vec::new();
     let Ok(rd) = std::fs::read_dir(&dir) else {
         return Ok(rows);
@@ -371,16 +375,17 @@ pub fn gather(paths: &Paths, exp: &str, keys: &[String]) -> Result<()> {
     // Only runs that pass the resume check: a damaged run is never gathered.
     let (mut rows, _) = completed_runs(paths, exp, keys);
     rows.sort_by(|a, b| a.key.cmp(&b.key));
-    let dir = paths.results(exp);
+    let dir = ResultsDir::new(paths, exp);
     let mut digests = crate::resume::FileDigests::new();
     let mut df = rows_to_df(&rows)?;
-    let bytes = crate::table::encode_parquet(&dir.join("runs.parquet"), &mut df)?;
-    crate::table::write_atomic(&dir.join("runs.parquet"), &bytes)?;
-    digests.insert("runs.parquet".into(), crate::resume::digest(&bytes));
-    write_csv(&dir.join("runs.csv"), &mut df)?;
+    let runs = dir.file(file::RUNS_PARQUET);
+    let bytes = crate::table::encode_parquet(&runs, &mut df)?;
+    crate::table::write_atomic(&runs, &bytes)?;
+    digests.insert(file::RUNS_PARQUET.into(), crate::resume::digest(&bytes));
+    write_csv(&dir.file(file::RUNS_CSV), &mut df)?;
     let mut cycles: Option<polars::prelude::DataFrame> = None;
     for r in &rows {
-        let f = run_dir(paths, exp, &r.key).join("cycles.parquet");
+        let f = dir.run(&r.key).cycles();
         if f.is_file() {
             let df = crate::table::read_parquet(&f)?;
             cycles = Some(match cycles {
@@ -394,19 +399,20 @@ pub fn gather(paths: &Paths, exp: &str, keys: &[String]) -> Result<()> {
         }
     }
     if let Some(mut c) = cycles {
-        let bytes = crate::table::encode_parquet(&dir.join("cycles.parquet"), &mut c)?;
-        crate::table::write_atomic(&dir.join("cycles.parquet"), &bytes)?;
-        digests.insert("cycles.parquet".into(), crate::resume::digest(&bytes));
-        write_csv(&dir.join("cycles.csv"), &mut c)?;
+        let gathered = dir.file(file::CYCLES_PARQUET);
+        let bytes = crate::table::encode_parquet(&gathered, &mut c)?;
+        crate::table::write_atomic(&gathered, &bytes)?;
+        digests.insert(file::CYCLES_PARQUET.into(), crate::resume::digest(&bytes));
+        write_csv(&dir.file(file::CYCLES_CSV), &mut c)?;
     }
     // The report reads these too: vouch for the ones present now.
-    for f in ["provenance.json", crate::figure_inputs::FILE] {
-        if let Ok(bytes) = std::fs::read(dir.join(f)) {
+    for f in [file::PROVENANCE, file::FIGURE_INPUTS] {
+        if let Ok(bytes) = std::fs::read(dir.file(f)) {
             digests.insert(f.into(), crate::resume::digest(&bytes));
         }
     }
     // Read by the report to detect a damaged gathered table (crate::resume).
-    write_json(&dir.join("tables.json"), &digests)
+    write_json(&dir.file(file::TABLES), &digests)
 }
 
 pub struct BenchOptions {
@@ -433,17 +439,17 @@ pub fn run_experiment(
     let t0 = std::time::Instant::now();
     let mut specs = expand(exp, paths)?;
     let mut keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
-    let dir = paths.results(&exp.name);
-    std::fs::create_dir_all(&dir)?;
+    let dir = ResultsDir::new(paths, &exp.name);
+    std::fs::create_dir_all(dir.path())?;
     crate::table::write_atomic(
-        &dir.join("experiment.toml"),
+        &dir.file(file::EXPERIMENT),
         toml::to_string_pretty(exp)?.as_bytes(),
     )?;
     // Every shard's keys, not only this shard's: what a complete report covers.
-    write_expected_runs(paths, &exp.name, &keys)?;
+    write_expected_runs(&dir, &exp.name, &keys)?;
     let provenance = crate::provenance::Provenance::collect(paths);
     if let Some(shard) = opts.shard {
-        let mine = shard_of_specs(&specs, &keys, shard.count);
+        let mine = crate::shard::shard_of_specs(&specs, &keys, shard.count);
         let (s, k): (Vec<_>, Vec<_>) = specs
             .into_iter()
             .zip(keys)
@@ -453,9 +459,9 @@ pub fn run_experiment(
             .unzip();
         specs = s;
         keys = k;
-        write_shard_record(paths, &exp.name, shard, &keys, &provenance, None)?;
+        crate::shard::write_shard_record(&dir, shard, &keys, &provenance, None)?;
     } else {
-        write_json(&dir.join("provenance.json"), &provenance)?;
+        write_json(&dir.file(file::PROVENANCE), &provenance)?;
     }
     let redo: std::collections::HashSet<String> = if opts.rerun {
         keys.iter().cloned().collect()
@@ -496,7 +502,7 @@ pub fn run_experiment(
         let writer = scope.spawn(|| {
             let mut errors = Vec::new();
             for out in rx {
-                if let Err(e) = write_run(&run_dir(paths, &exp.name, &out.row.key), &out) {
+                if let Err(e) = write_run(dir.run(&out.row.key).path(), &out) {
                     errors.push(e);
                 }
                 bar.inc(1);
@@ -536,7 +542,13 @@ pub fn run_experiment(
     match opts.shard {
         // A shard never writes the gathered tables: other shards may still be running.
         Some(shard) => {
-            write_shard_record(paths, &exp.name, shard, &keys, &provenance, Some(&summary))?
+            let done = crate::shard::ShardDone {
+                ran: summary.ran,
+                resumed: summary.skipped,
+                failed: summary.failed,
+                wall_s: summary.wall_s,
+            };
+            crate::shard::write_shard_record(&dir, shard, &keys, &provenance, Some(done))?
         }
         None => {
             crate::figure_inputs::record(paths, &exp.name, &specs)?;
@@ -544,147 +556,6 @@ pub fn run_experiment(
         }
     }
     Ok(summary)
-}
-
-/// Estimated cost of each run (scenario duration x strategy weight, see
-/// [`crate::shard::strategy_weight`]). Scenarios are loaded once per path.
-pub fn estimated_costs(specs: &[RunSpec]) -> Vec<f64> {
-    let mut durations: BTreeMap<&Path, f64> = BTreeMap::new();
-    specs
-        .iter()
-        .map(|s| {
-            let d = *durations
-                .entry(s.scenario_path.as_path())
-                .or_insert_with(|| {
-                    manifest::load_scenario(&s.scenario_path)
-                        .map(|sc| sc.duration_s())
-                        .unwrap_or(f64::NAN)
-                });
-            crate::shard::estimate_cost(s.strategy.kind.name(), d)
-        })
-        .collect()
-}
-
-/// The 1-based shard of each run (aligned with `specs`) for `count` shards.
-pub fn shard_of_specs(specs: &[RunSpec], keys: &[String], count: usize) -> Vec<usize> {
-    let items: Vec<(String, f64)> = keys.iter().cloned().zip(estimated_costs(specs)).collect();
-    crate::shard::partition(&items, count)
-}
-
-/// `results/<exp>/shards/<K>-of-<N>.json`: which keys a shard owns, where it ran,
-/// and (once finished) its counts. Read by the gather to name incomplete shards.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ShardRecord {
-    pub shard: String,
-    pub keys: Vec<String>,
-    pub host: String,
-    pub slurm_job: String,
-    pub finished: bool,
-    pub ran: usize,
-    pub resumed: usize,
-    pub failed: usize,
-    pub wall_s: f64,
-    pub provenance: crate::provenance::Provenance,
-}
-
-fn shard_record_path(paths: &Paths, exp: &str, shard: crate::shard::Shard) -> PathBuf {
-    paths
-        .results(exp)
-        .join("shards")
-        .join(format!("{}-of-{}.json", shard.index, shard.count))
-}
-
-fn write_shard_record(
-    paths: &Paths,
-    exp: &str,
-    shard: crate::shard::Shard,
-    keys: &[String],
-    provenance: &crate::provenance::Provenance,
-    done: Option<&BenchSummary>,
-) -> Result<()> {
-    let job = match (
-        std::env::var("SLURM_ARRAY_JOB_ID"),
-        std::env::var("SLURM_ARRAY_TASK_ID"),
-    ) {
-        (Ok(j), Ok(t)) => format!("{j}_{t}"),
-        _ => std::env::var("SLURM_JOB_ID").unwrap_or_default(),
-    };
-    let rec = ShardRecord {
-        shard: shard.to_string(),
-        keys: keys.to_vec(),
-        host: crate::table::hostname(),
-        slurm_job: job,
-        finished: done.is_some(),
-        ran: done.map_or(0, |d| d.ran),
-        resumed: done.map_or(0, |d| d.skipped),
-        failed: done.map_or(0, |d| d.failed),
-        wall_s: done.map_or(0.0, |d| d.wall_s),
-        provenance: provenance.clone(),
-    };
-    write_json(&shard_record_path(paths, exp, shard), &rec)
-}
-
-/// Shard records found under `results/<exp>/shards/`.
-pub fn read_shard_records(paths: &Paths, exp: &str) -> Vec<ShardRecord> {
-    let mut out: Vec<ShardRecord> = std::fs::read_dir(paths.results(exp).join("shards"))
-        .into_iter()
-        .flatten()
-        .flatten()
-        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
-        .filter_map(|e| std::fs::read_to_string(e.path()).ok())
-        .filter_map(|t| serde_json::from_str(&t).ok())
-        .collect();
-    out.sort_by(|a, b| a.shard.cmp(&b.shard));
-    out
-}
-
-/// `results/<exp>/expected_runs.json`: the key of every run of the experiment as
-/// it was benched (all shards' runs), written when a bench starts and by every
-/// gather. `report` compares the completed runs with it, so a results folder
-/// moved away from the repository still knows which of its runs are missing.
-pub const EXPECTED_RUNS: &str = "expected_runs.json";
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ExpectedRuns {
-    pub experiment: String,
-    pub keys: Vec<String>,
-}
-
-pub fn write_expected_runs(paths: &Paths, exp: &str, keys: &[String]) -> Result<()> {
-    let mut keys = keys.to_vec();
-    keys.sort();
-    write_json(
-        &paths.results(exp).join(EXPECTED_RUNS),
-        &ExpectedRuns {
-            experiment: exp.to_owned(),
-            keys,
-        },
-    )
-}
-
-/// The recorded run keys (`Ok(None)` for results benched before they were
-/// recorded; an error naming the file when it is damaged).
-pub fn read_expected_runs(paths: &Paths, exp: &str) -> Result<Option<Vec<String>>> {
-    let f = paths.results(exp).join(EXPECTED_RUNS);
-    let bytes = match std::fs::read(&f) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => bail!("{}: cannot read: {e}", f.display()),
-    };
-    let rec: ExpectedRuns = serde_json::from_slice(&bytes).map_err(|e| {
-        anyhow::anyhow!(
-            "{}: not a list of expected runs: {e}; `bench {exp} --gather` rewrites it",
-            f.display()
-        )
-    })?;
-    if rec.experiment != exp {
-        bail!(
-            "{}: lists the runs of experiment `{}`, not `{exp}`; `bench {exp} --gather` rewrites it",
-            f.display(),
-            rec.experiment
-        );
-    }
-    Ok(Some(rec.keys))
 }
 
 /// Which of an experiment's runs have no trustworthy `summary.json` yet.
@@ -717,7 +588,7 @@ pub fn gather_experiment(
             missing.len(),
             keys.len()
         );
-        let records = read_shard_records(paths, &exp.name);
+        let records = crate::shard::read_shard_records(&ResultsDir::new(paths, &exp.name));
         for k in &missing {
             let owners: Vec<String> = records
                 .iter()
@@ -748,11 +619,11 @@ pub fn gather_experiment(
         }
         eprintln!("warning: {msg}\ngathering the rest (--allow-partial)");
     }
-    let dir = paths.results(&exp.name);
-    std::fs::create_dir_all(&dir)?;
-    write_expected_runs(paths, &exp.name, &keys)?;
+    let dir = ResultsDir::new(paths, &exp.name);
+    std::fs::create_dir_all(dir.path())?;
+    write_expected_runs(&dir, &exp.name, &keys)?;
     write_json(
-        &dir.join("provenance.json"),
+        &dir.file(file::PROVENANCE),
         &crate::provenance::Provenance::collect(paths),
     )?;
     crate::figure_inputs::record(paths, &exp.name, &expand(exp, paths)?)?;

@@ -9,13 +9,21 @@
 //! It does not depend on the order runs were discovered in, on the machine or on
 //! the thread count, so every array task computes the same partition alone.
 //!
+//! Each shard writes `shards/<K>-of-<N>.json` ([`ShardRecord`]): its keys, host,
+//! job and, once finished, its counts; the gather names unfinished shards from them.
+//!
 //! Greedy LPT guarantees max shard load <= mean load + the largest single run
 //! (and <= 4/3 of the optimum); the tests check that bound.
 
 use crate::registry::StrategyKind;
+use crate::results::{ResultsDir, RunSpec};
 use anyhow::{bail, Result};
+use ecoshift_models::scenario::manifest;
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
 use std::fmt;
+use std::path::Path;
 use std::str::FromStr;
 
 /// Shard `index` of `count`, 1-based.
@@ -118,6 +126,103 @@ pub fn loads(items: &[(String, f64)], assignment: &[usize], count: usize) -> Vec
         load[s - 1] += c;
     }
     load
+}
+
+/// Estimated cost of each run (scenario duration x strategy weight, see
+/// [`strategy_weight`]). Scenarios are loaded once per path.
+pub fn estimated_costs(specs: &[RunSpec]) -> Vec<f64> {
+    let mut durations: BTreeMap<&Path, f64> = BTreeMap::new();
+    specs
+        .iter()
+        .map(|s| {
+            let d = *durations
+                .entry(s.scenario_path.as_path())
+                .or_insert_with(|| {
+                    manifest::load_scenario(&s.scenario_path)
+                        .map(|sc| sc.duration_s())
+                        .unwrap_or(f64::NAN)
+                });
+            estimate_cost(s.strategy.kind.name(), d)
+        })
+        .collect()
+}
+
+/// The 1-based shard of each run (aligned with `specs`) for `count` shards.
+pub fn shard_of_specs(specs: &[RunSpec], keys: &[String], count: usize) -> Vec<usize> {
+    let items: Vec<(String, f64)> = keys.iter().cloned().zip(estimated_costs(specs)).collect();
+    partition(&items, count)
+}
+
+/// `results/<exp>/shards/<K>-of-<N>.json`: which keys a shard owns, where it ran,
+/// and (once finished) its counts. Read by the gather to name incomplete shards.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ShardRecord {
+    pub shard: String,
+    pub keys: Vec<String>,
+    pub host: String,
+    pub slurm_job: String,
+    pub finished: bool,
+    pub ran: usize,
+    pub resumed: usize,
+    pub failed: usize,
+    pub wall_s: f64,
+    pub provenance: crate::provenance::Provenance,
+}
+
+/// What a finished shard did (its part of the bench's summary).
+#[derive(Debug, Clone, Copy)]
+pub struct ShardDone {
+    pub ran: usize,
+    pub resumed: usize,
+    pub failed: usize,
+    pub wall_s: f64,
+}
+
+/// Writes the shard's record: at its start (`done` = None) and when it finishes.
+pub fn write_shard_record(
+    results: &ResultsDir,
+    shard: Shard,
+    keys: &[String],
+    provenance: &crate::provenance::Provenance,
+    done: Option<ShardDone>,
+) -> Result<()> {
+    let job = match (
+        std::env::var("SLURM_ARRAY_JOB_ID"),
+        std::env::var("SLURM_ARRAY_TASK_ID"),
+    ) {
+        (Ok(j), Ok(t)) => format!("{j}_{t}"),
+        _ => std::env::var("SLURM_JOB_ID").unwrap_or_default(),
+    };
+    let rec = ShardRecord {
+        shard: shard.to_string(),
+        keys: keys.to_vec(),
+        host: crate::table::hostname(),
+        slurm_job: job,
+        finished: done.is_some(),
+        ran: done.map_or(0, |d| d.ran),
+        resumed: done.map_or(0, |d| d.resumed),
+        failed: done.map_or(0, |d| d.failed),
+        wall_s: done.map_or(0.0, |d| d.wall_s),
+        provenance: provenance.clone(),
+    };
+    let file = results
+        .shards()
+        .join(format!("{}-of-{}.json", shard.index, shard.count));
+    crate::table::write_json(&file, &rec)
+}
+
+/// Shard records found under `results/<exp>/shards/`.
+pub fn read_shard_records(results: &ResultsDir) -> Vec<ShardRecord> {
+    let mut out: Vec<ShardRecord> = std::fs::read_dir(results.shards())
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .filter_map(|e| std::fs::read_to_string(e.path()).ok())
+        .filter_map(|t| serde_json::from_str(&t).ok())
+        .collect();
+    out.sort_by(|a, b| a.shard.cmp(&b.shard));
+    out
 }
 
 #[cfg(test)]

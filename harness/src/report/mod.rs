@@ -182,7 +182,7 @@ pub fn expected_runs(paths: &Paths, exp: &str) -> Result<Vec<String>> {
             dir.display()
         );
     }
-    if let Some(keys) = crate::runner::read_expected_runs(paths, exp)? {
+    if let Some(keys) = crate::results::read_expected_runs(&crate::results::ResultsDir::new(paths, exp), exp)? {
         return Ok(keys);
     }
     let e = if recorded.is_file() {

@@ -17,9 +17,13 @@
 //! * with `--shard K/N` ([`crate::shard`]), only that shard's `runs/<key>/` and
 //!   `shards/<K>-of-<N>.json` (its keys, host, job, whether it finished).
 
+mod expected;
 mod row;
 mod spec;
 
+pub use expected::{read_expected_runs, write_expected_runs, ExpectedRuns};
+/// The name of `expected_runs.json` (= [`file::EXPECTED_RUNS`]).
+pub const EXPECTED_RUNS_FILE: &str = file::EXPECTED_RUNS;
 pub use row::RunRow;
 pub use spec::{overrides_json, RunSpec};
 
