@@ -114,6 +114,7 @@ pub fn run_one(
             suites: None,
             predictor: None,
             safety_filter: None,
+            prediction_error: None,
             settings,
         },
         predictor,

@@ -37,12 +37,18 @@ pub struct BenchArgs {
     pub allow_partial: bool,
 }
 
-pub fn bench(paths: &Paths, a: BenchArgs) -> Result<()> {
-    let name = if a.experiment == "all" {
+/// The experiment a `bench` or `report` argument names: `all` is `paper`, the
+/// experiment that holds every strategy x scenario.
+fn experiment_named(arg: String) -> String {
+    if arg == "all" {
         "paper".to_owned()
     } else {
-        a.experiment
-    };
+        arg
+    }
+}
+
+pub fn bench(paths: &Paths, a: BenchArgs) -> Result<()> {
+    let name = experiment_named(a.experiment);
     let exp = Experiment::load(&paths.experiment(&name))?;
     // Held through the runs, the gather and the report (crate::lock).
     let _lock = crate::lock::BenchLock::acquire(
@@ -275,6 +281,7 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
         suites: None,
         predictor: None,
         safety_filter: None,
+        prediction_error: None,
         settings: toml::Table::new(),
     });
     let mut loop_settings = strategy.loop_settings(&experiment_loop);
@@ -571,11 +578,7 @@ pub struct ReportArgs {
 }
 
 pub fn report(paths: &Paths, a: ReportArgs) -> Result<()> {
-    let name = if a.experiment == "all" {
-        "paper".to_owned()
-    } else {
-        a.experiment
-    };
+    let name = experiment_named(a.experiment);
     let c = crate::report::write_report(paths, &name, a.allow_partial)?;
     print_report_line(paths, &name, &c);
     Ok(())

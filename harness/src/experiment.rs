@@ -26,6 +26,7 @@ use crate::registry::{PredictorKind, StrategyKind};
 use crate::sim::LoopSettings;
 use crate::sweep::Sweep;
 use anyhow::{bail, Context, Result};
+use ecoshift_prediction::PredictionError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -72,6 +73,12 @@ pub struct StrategySpec {
     /// its own, so the safety table shows both).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub safety_filter: Option<bool>,
+    /// The oracle degraded by a controlled error for this entry
+    /// (`{ kind = "noise" | "delay" | "bias", level = ... }`,
+    /// [`ecoshift_prediction::degraded`]); needs `predictor = "oracle"`. Runs
+    /// hash it into their key; absent, keys are as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prediction_error: Option<PredictionError>,
     #[serde(default)]
     pub settings: toml::Table,
 }
@@ -128,6 +135,7 @@ impl Experiment {
         }
         check_loop(&exp.loop_settings, path)?;
         check_distinct_presets(&exp.strategies, path)?;
+        check_prediction_errors(&exp, path)?;
         for s in &exp.strategies {
             s.kind
                 .build(&s.settings, &exp.loop_settings.grid())
@@ -201,6 +209,33 @@ fn check_distinct_presets(strategies: &[StrategySpec], path: &Path) -> Result<()
                     s.preset
                 );
             }
+        }
+    }
+    Ok(())
+}
+
+/// Each `prediction_error` once, at load: a level in range, on the oracle.
+fn check_prediction_errors(exp: &Experiment, path: &Path) -> Result<()> {
+    for (i, s) in exp.strategies.iter().enumerate() {
+        let Some(e) = s.prediction_error else {
+            continue;
+        };
+        let predictor = s.predictor.unwrap_or(exp.predictor);
+        let why = if predictor != PredictorKind::Oracle {
+            Some(format!(
+                "field `prediction_error`: degrades the `oracle` only, and this entry's predictor is `{}` (set `predictor = \"oracle\"`)",
+                predictor.name()
+            ))
+        } else {
+            e.validate().err()
+        };
+        if let Some(why) = why {
+            bail!(
+                "{}: strategies[{i}] (`{}` preset `{}`): {why}",
+                path.display(),
+                s.kind.name(),
+                s.preset
+            );
         }
     }
     Ok(())

@@ -1,7 +1,7 @@
 //! `results/<experiment>/figure_inputs.json`: what the report's figures draw that
 //! is not in the run tables (each vehicle's gear count, efficiency map, torque
 //! envelope and P_drv fit residual; the lead and signal plan of the scenario the
-//! lead figure shows), so `ecoshift report` needs the results folder only.
+//! lead figure shows; the prediction RMSE of the value-of-prediction curve), so `ecoshift report` needs the results folder only.
 //!
 //! Written by the bench and the gather just before the gathered tables, so
 //! `tables.json` vouches for it like the other gathered files. It is derived
@@ -32,6 +32,10 @@ pub struct FigureInputs {
     /// what the report says instead of drawing them.
     #[serde(default)]
     pub unavailable: BTreeMap<String, String>,
+    /// Each strategy entry's prediction RMSE at 10 s, for experiments that degrade
+    /// the oracle ([`crate::prediction_value`]); empty (and not written) otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub prediction_points: Vec<crate::prediction_value::PredictionPoint>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -200,6 +204,7 @@ pub fn collect(paths: &Paths, specs: &[RunSpec]) -> FigureInputs {
         vehicles,
         lead_signals,
         unavailable,
+        prediction_points: crate::prediction_value::collect(specs),
     }
 }
 

@@ -26,6 +26,7 @@ pub mod lock;
 pub mod metrics;
 pub mod perf_cli;
 pub mod prediction_eval;
+pub mod prediction_value;
 pub mod provenance;
 pub mod registry;
 pub mod report;

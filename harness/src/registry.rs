@@ -14,7 +14,8 @@ use ecoshift_models::scenario::Scenario;
 use ecoshift_models::strategy::Strategy;
 use ecoshift_models::Vehicle;
 use ecoshift_prediction::{
-    CfRollout, ConstantAcceleration, ConstantSpeed, Oracle, PwConfig, UkfPw,
+    CfRollout, ConstantAcceleration, ConstantSpeed, Degraded, Oracle, PredictionError, PwConfig,
+    UkfPw,
 };
 use ecoshift_strategies::dp::{Dp, DpSettings};
 use ecoshift_strategies::dp_mpc::{DpMpc, DpMpcSettings};
@@ -232,6 +233,20 @@ fn on_grid<T: Serialize + DeserializeOwned + OnLoopGrid>(
     Ok(s)
 }
 
+/// `over` merged into `base`: nested tables key by key, any other value replaces
+/// (or adds) the key. Optional fields serialize to nothing, so an override of
+/// one is inserted and its type decides.
+pub(crate) fn merge_tables(base: &mut toml::Table, over: &toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
+            _ => {
+                base.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
 /// Settings = the defaults with the experiment's table merged over them (nested
 /// tables merge key by key), so a preset names only what it changes.
 fn merged<T: Serialize + DeserializeOwned>(
@@ -239,19 +254,8 @@ fn merged<T: Serialize + DeserializeOwned>(
     overrides: &toml::Table,
     what: &str,
 ) -> Result<T, String> {
-    fn merge(base: &mut toml::Table, over: &toml::Table) {
-        for (k, v) in over {
-            match (base.get_mut(k), v) {
-                (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
-                // Optional fields serialize to nothing: insert them, the type decides.
-                _ => {
-                    base.insert(k.clone(), v.clone());
-                }
-            }
-        }
-    }
     let mut base = toml::Table::try_from(&defaults).map_err(|e| format!("{what} settings: {e}"))?;
-    merge(&mut base, overrides);
+    merge_tables(&mut base, overrides);
     let out: T = toml::Value::Table(base)
         .try_into()
         .map_err(|e| format!("{what} settings: {e}"))?;
@@ -319,6 +323,30 @@ impl PredictorKind {
             PredictorKind::Oracle => Box::new(Oracle {
                 lead: sc.lead.clone(),
             }),
+        }
+    }
+
+    /// The run's predictor: [`Self::build`], or with an entry's
+    /// `prediction_error` the oracle degraded by it, its noise drawn from the
+    /// run's `seed` and the scenario ([`ecoshift_prediction::degraded`]). Only
+    /// the oracle is degraded (the curve runs from the true lead towards the
+    /// real predictors); [`crate::experiment::Experiment::load`] says so first.
+    pub fn build_with(
+        self,
+        sc: &Scenario,
+        error: Option<PredictionError>,
+        seed: u64,
+    ) -> Result<Box<dyn Predictor>, String> {
+        match (self, error) {
+            (_, None) => Ok(self.build(sc)),
+            (PredictorKind::Oracle, Some(e)) => {
+                e.validate()?;
+                Ok(Box::new(Degraded::new(sc.lead.clone(), e, seed, &sc.id)))
+            }
+            (other, Some(_)) => Err(format!(
+                "field `prediction_error`: degrades the `oracle` only, not `{}`",
+                other.name()
+            )),
         }
     }
 }

@@ -167,7 +167,10 @@ pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> 
             .kind
             .build(&spec.strategy.settings, &spec.loop_settings.grid())
             .map_err(anyhow::Error::msg)?;
-        let mut predictor = spec.predictor.build(&sc);
+        let mut predictor = spec
+            .predictor
+            .build_with(&sc, spec.strategy.prediction_error, spec.seed)
+            .map_err(anyhow::Error::msg)?;
         let oracle = strategy.needs_oracle() || predictor.is_oracle();
         let trace = run_closed_loop(
             &sc,

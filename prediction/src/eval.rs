@@ -261,7 +261,7 @@ pub fn ego_reference(sc: &Scenario, t: f64, set: &EvalSettings) -> (f64, f64) {
     (p - set.standstill_m, v)
 }
 
-fn run_one(sc: &Scenario, p: &mut dyn EvalPredictor, set: &EvalSettings, acc: &mut [Acc]) {
+fn run_one<P: Predictor + ?Sized>(sc: &Scenario, p: &mut P, set: &EvalSettings, acc: &mut [Acc]) {
     let t_start = sc.ego_start.time_s.max(sc.lead.start_time());
     let mut k = 0usize;
     loop {
@@ -288,6 +288,42 @@ fn run_one(sc: &Scenario, p: &mut dyn EvalPredictor, set: &EvalSettings, acc: &m
                 a.covered += 1;
             }
         }
+    }
+}
+
+/// RMSE of the predicted lead at one horizon, pooled over `scenarios` as they
+/// are (their own connected vehicles: what a closed-loop run on them sees, no
+/// share redrawn), one fresh predictor from `make` per scenario, by the protocol
+/// above (the reference ego, a prediction every `cycle_s`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HorizonRmse {
+    pub horizon_s: f64,
+    pub n: usize,
+    pub rmse_pos_m: f64,
+    pub rmse_speed_m_s: f64,
+}
+
+pub fn rmse_at(
+    scenarios: &[&Scenario],
+    make: &dyn Fn(&Scenario) -> Box<dyn Predictor>,
+    horizon_s: f64,
+    set: &EvalSettings,
+) -> HorizonRmse {
+    let one = EvalSettings {
+        horizons_s: vec![horizon_s],
+        ..set.clone()
+    };
+    let mut acc = [Acc::default()];
+    for sc in scenarios {
+        let mut p = make(sc);
+        run_one(sc, p.as_mut(), &one, &mut acc);
+    }
+    let n = acc[0].n.max(1) as f64;
+    HorizonRmse {
+        horizon_s,
+        n: acc[0].n,
+        rmse_pos_m: (acc[0].se_pos / n).sqrt(),
+        rmse_speed_m_s: (acc[0].se_speed / n).sqrt(),
     }
 }
 

@@ -9,11 +9,14 @@
 //!   closed stop lines; σ from a fixed parameter ensemble.
 //! * [`baseline`]: `constant-speed`, `constant-acceleration` and the labelled
 //!   `oracle` (true future, for ablations only).
+//! * [`degraded`]: the oracle with a controlled, seeded error (noise, delay,
+//!   bias) at a level, for the value-of-prediction curve; labelled oracle.
 //! * [`eval`]: RMSE and sigma coverage of the predictors over scenario suites.
 
 pub mod baseline;
 pub mod cf_rollout;
 pub mod config;
+pub mod degraded;
 pub mod eval;
 pub mod measure;
 pub mod pw;
@@ -24,4 +27,5 @@ pub mod ukf_pw;
 pub use baseline::{ConstantAcceleration, ConstantSpeed, Oracle};
 pub use cf_rollout::CfRollout;
 pub use config::PwConfig;
+pub use degraded::{Degraded, ErrorKind, PredictionError};
 pub use ukf_pw::UkfPw;

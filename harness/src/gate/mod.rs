@@ -126,23 +126,12 @@ impl GateConfig {
         let mut table = self.settings.clone();
         if for_instructions {
             if let Some(over) = &self.instructions {
-                merge(&mut table, over);
+                crate::registry::merge_tables(&mut table, over);
             }
         }
         // Recorded instances come from loops on the default (paper) grid.
         self.strategy
             .build(&table, &crate::sim::LoopSettings::default().grid())
-    }
-}
-
-fn merge(base: &mut toml::Table, over: &toml::Table) {
-    for (k, v) in over {
-        match (base.get_mut(k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
-            _ => {
-                base.insert(k.clone(), v.clone());
-            }
-        }
     }
 }
 

@@ -14,6 +14,7 @@ mod figures;
 mod paper_causes;
 mod paper_table;
 mod prediction_fig;
+mod prediction_value;
 
 pub use prediction_fig::prediction_figure;
 mod plot;
@@ -50,6 +51,9 @@ pub struct ReportData {
     pub figure_inputs: Option<crate::figure_inputs::FigureInputs>,
     /// The loop the runs ran (budget, spacing limits), from the recorded `experiment.toml`.
     pub loop_settings: Option<crate::sim::LoopSettings>,
+    /// The experiment's sweeps as recorded (empty when not recorded): the order
+    /// its sweep variants were listed in.
+    pub sweeps: Vec<crate::sweep::Sweep>,
 }
 
 impl ReportData {
@@ -76,10 +80,14 @@ impl ReportData {
             })?),
         };
         let figure_inputs = crate::figure_inputs::load(&dir)?;
-        let loop_settings = std::fs::read_to_string(dir.join("experiment.toml"))
+        let recorded = std::fs::read_to_string(dir.join("experiment.toml"))
             .ok()
-            .and_then(|t| toml::from_str::<crate::experiment::Experiment>(&t).ok())
-            .map(|e| e.loop_settings);
+            .and_then(|t| toml::from_str::<crate::experiment::Experiment>(&t).ok());
+        let sweeps = recorded
+            .as_ref()
+            .map(|e| e.sweeps.clone())
+            .unwrap_or_default();
+        let loop_settings = recorded.map(|e| e.loop_settings);
         Ok(ReportData {
             experiment: exp.to_owned(),
             rows,
@@ -87,6 +95,7 @@ impl ReportData {
             provenance,
             figure_inputs,
             loop_settings,
+            sweeps,
         })
     }
 
@@ -182,7 +191,9 @@ pub fn expected_runs(paths: &Paths, exp: &str) -> Result<Vec<String>> {
             dir.display()
         );
     }
-    if let Some(keys) = crate::results::read_expected_runs(&crate::results::ResultsDir::new(paths, exp), exp)? {
+    if let Some(keys) =
+        crate::results::read_expected_runs(&crate::results::ResultsDir::new(paths, exp), exp)?
+    {
         return Ok(keys);
     }
     let e = if recorded.is_file() {
@@ -295,6 +306,9 @@ pub fn write_report(paths: &Paths, exp: &str, allow_partial: bool) -> Result<Cov
     }
     if let Some(d) = decomposition::section(&data, &fig_dir)? {
         md.push_str(&d);
+    }
+    if let Some(p) = prediction_value::section(&data, &fig_dir)? {
+        md.push_str(&p);
     }
     md.push_str(&solve_time::solve_time(&data));
     md.push_str(&work::solver_work(&data));

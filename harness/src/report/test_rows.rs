@@ -42,5 +42,6 @@ pub fn data(rows: Vec<RunRow>) -> ReportData {
         provenance: None,
         figure_inputs: None,
         loop_settings: None,
+        sweeps: vec![],
     }
 }

@@ -36,7 +36,8 @@ impl RunSpec {
     }
 
     /// Hash of everything that determines the result besides the key's names:
-    /// strategy settings, loop settings and the vehicle file's bytes.
+    /// strategy settings, loop settings, the vehicle file's bytes (and a sweep's
+    /// overrides, a degraded prediction's error).
     pub fn settings_hash(&self, paths: &Paths) -> String {
         let mut h = Sha256::new();
         h.update(serde_json::to_string(&self.strategy.settings).unwrap_or_default());
@@ -45,6 +46,10 @@ impl RunSpec {
         // Only variants hash their overrides, so plain runs keep their old keys.
         if !self.overrides().is_empty() {
             h.update(serde_json::to_string(self.overrides()).unwrap_or_default());
+        }
+        // Likewise only a degraded prediction hashes its error.
+        if let Some(e) = &self.strategy.prediction_error {
+            h.update(serde_json::to_string(e).unwrap_or_default());
         }
         format!("{:x}", h.finalize())[..10].to_owned()
     }

@@ -87,6 +87,25 @@ impl DpStep {
     }
 }
 
+/// The offline DP's policy lookup: the true lead, stages priced on the plant,
+/// no comfort price.
+fn lookup_ctx<'a>(
+    grid: &'a Grid,
+    lead: &'a Trajectory,
+    settings: &DpSettings,
+    vehicle: &'a Vehicle,
+) -> LookupCtx<'a> {
+    LookupCtx {
+        grid,
+        vehicle,
+        lead,
+        shift_penalty_j: settings.shift_penalty_j,
+        jerk_rate_limit: settings.jerk_rate_limit,
+        cost: stage_cost::StageCost::Plant,
+        accel_weight: 0.0,
+    }
+}
+
 /// Size and timing of a solve.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct DpSolveStats {
@@ -229,15 +248,8 @@ impl DpSolution {
         let next = self
             .values
             .stage(&self.grid, &self.transitions, &self.settings, k + 1);
-        let ctx = LookupCtx {
-            grid: &self.grid,
-            vehicle,
-            lead: &self.lead,
-            shift_penalty_j: self.settings.shift_penalty_j,
-            jerk_rate_limit: self.settings.jerk_rate_limit,
-            cost: stage_cost::StageCost::Plant,
-            accel_weight: 0.0,
-        };
+        // Field by field: `next` holds `self.values` borrowed.
+        let ctx = lookup_ctx(&self.grid, &self.lead, &self.settings, vehicle);
         match lookup(&ctx, k, state, next) {
             Some(c) => (c, true),
             None => (fallback(&ctx, state), false),
@@ -245,15 +257,7 @@ impl DpSolution {
     }
 
     fn ctx<'a>(&'a self, vehicle: &'a Vehicle) -> LookupCtx<'a> {
-        LookupCtx {
-            grid: &self.grid,
-            vehicle,
-            lead: &self.lead,
-            shift_penalty_j: self.settings.shift_penalty_j,
-            jerk_rate_limit: self.settings.jerk_rate_limit,
-            cost: stage_cost::StageCost::Plant,
-            accel_weight: 0.0,
-        }
+        lookup_ctx(&self.grid, &self.lead, &self.settings, vehicle)
     }
 
     /// The remainder of the trip after the last whole stage (< one stage): hold the

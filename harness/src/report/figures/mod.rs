@@ -19,6 +19,7 @@ pub(super) mod looks;
 mod maps;
 mod operating_points;
 mod palette;
+pub(super) mod prediction_value_fig;
 mod problems;
 mod profiles;
 mod ratio;

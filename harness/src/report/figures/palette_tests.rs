@@ -45,6 +45,10 @@ fn labels_of(file: &Path) -> Vec<String> {
         .unwrap_or_default();
     let mut out: Vec<String> = strategies
         .iter()
+        // The levels of a degraded oracle (`prediction_error`) are points of one
+        // curve per strategy in the value-of-prediction figure, not series of
+        // their own; elsewhere `looks` keeps one figure's colours apart.
+        .filter(|s| s.get("prediction_error").is_none())
         .map(|s| {
             let kind = s["kind"].as_str().unwrap();
             match s
