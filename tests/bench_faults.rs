@@ -3,7 +3,9 @@
 //! files naming them; a write error names the path and loses no finished run.
 
 use ecoshift::experiment::Experiment;
-use ecoshift::runner::{read_summaries, run_experiment, BenchOptions, Paths};
+use ecoshift::results::Paths;
+use ecoshift::resume::read_summaries;
+use ecoshift::runner::{run_experiment, BenchOptions};
 use ecoshift_tests::{repo, scratch};
 
 fn setup(name: &str) -> (Paths, Experiment) {

@@ -2,7 +2,9 @@
 //! (a run whose summary never got written) is redone to the same numbers.
 
 use ecoshift::experiment::Experiment;
-use ecoshift::runner::{read_summaries, run_experiment, BenchOptions, Paths};
+use ecoshift::results::Paths;
+use ecoshift::resume::read_summaries;
+use ecoshift::runner::{run_experiment, BenchOptions};
 use ecoshift_tests::{repo, scratch};
 
 fn quick_paths(name: &str) -> Paths {

@@ -5,7 +5,8 @@
 
 use ecoshift::experiment::StrategySpec;
 use ecoshift::registry::{PredictorKind, StrategyKind};
-use ecoshift::runner::{run_dir, write_run, Paths, RunOutput};
+use ecoshift::results::{Paths, ResultsDir};
+use ecoshift::runner::{write_run, RunOutput};
 use ecoshift::sim::LoopSettings;
 use ecoshift_models::strategy::SolveStatus;
 use ecoshift_tests::repo;
@@ -104,7 +105,10 @@ fn a_well_behaved_controller_runs_like_any_strategy() {
     // Its files land in the run folder and are covered by the resume digests.
     let tmp = tempfile::tempdir().unwrap();
     let paths = Paths::new(tmp.path().to_owned());
-    let dir = run_dir(&paths, "test", &out.row.key);
+    let dir = ResultsDir::new(&paths, "test")
+        .run(&out.row.key)
+        .path()
+        .to_owned();
     std::fs::create_dir_all(&dir).unwrap();
     write_run(&dir, &out).unwrap();
     for f in ["controller.stderr", "controller.json", "protocol.jsonl"] {
@@ -262,7 +266,8 @@ fn settings_are_checked_when_the_experiment_loads() {
 #[test]
 fn in_a_bench_a_crashing_controller_is_a_failed_row_and_the_other_runs_go_on() {
     use ecoshift::experiment::Experiment;
-    use ecoshift::runner::{read_summaries, run_experiment, BenchOptions};
+    use ecoshift::resume::read_summaries;
+    use ecoshift::runner::{run_experiment, BenchOptions};
     let tmp = tempfile::tempdir().unwrap();
     let paths = Paths {
         root: repo(),
@@ -302,7 +307,9 @@ fn in_a_bench_a_crashing_controller_is_a_failed_row_and_the_other_runs_go_on() {
     );
     assert!(rows.iter().filter(|r| r.preset != "crash").all(|r| r.ok));
     // The failed run's folder keeps the controller's stderr.
-    let stderr = run_dir(&paths, "quick", &crash.key).join("controller.stderr");
+    let stderr = ResultsDir::new(&paths, "quick")
+        .run(&crash.key)
+        .file("controller.stderr");
     let text = std::fs::read_to_string(stderr).unwrap();
     assert!(text.contains("crashing at cycle 3"), "{text}");
 }

@@ -10,7 +10,8 @@
 #![cfg(feature = "python-controllers")]
 
 use ecoshift::registry::{PredictorKind, StrategyKind};
-use ecoshift::runner::{run_dir, write_run, Paths, RunOutput};
+use ecoshift::results::{Paths, ResultsDir};
+use ecoshift::runner::{write_run, RunOutput};
 use ecoshift::sim::LoopSettings;
 use ecoshift_tests::repo;
 
@@ -49,7 +50,10 @@ fn the_python_casadi_nmpc_matches_the_in_process_nmpc_within_half_a_percent() {
 
     // Every message of the real run against the schema.
     let tmp = tempfile::tempdir().unwrap();
-    let dir = run_dir(&Paths::new(tmp.path().to_owned()), "test", &python.row.key);
+    let dir = ResultsDir::new(&Paths::new(tmp.path().to_owned()), "test")
+        .run(&python.row.key)
+        .path()
+        .to_owned();
     std::fs::create_dir_all(&dir).unwrap();
     write_run(&dir, &python).unwrap();
     let status = std::process::Command::new("python3")

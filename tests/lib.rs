@@ -99,7 +99,8 @@ pub fn run_one(
     predictor: ecoshift::registry::PredictorKind,
     loop_settings: ecoshift::sim::LoopSettings,
 ) -> ecoshift::runner::RunOutput {
-    use ecoshift::runner::{execute, Cache, Paths, RunSpec};
+    use ecoshift::results::{Paths, RunSpec};
+    use ecoshift::runner::{execute, Cache};
     let paths = Paths::new(repo());
     let found = ecoshift_models::scenario::manifest::resolve(&paths.scenarios(), scenario)
         .unwrap_or_else(|e| panic!("{scenario}: {e:#}"));

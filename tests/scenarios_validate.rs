@@ -2,7 +2,7 @@
 //! stops at red) passes with a warning; unusable data fails.
 
 use ecoshift::cli::{scenarios, ScenarioCommand};
-use ecoshift::runner::Paths;
+use ecoshift::results::Paths;
 use ecoshift_tests::{repo, scratch};
 
 /// `paper-sumo/run-01` copied as suite `green`, with the signal states `tls`

@@ -4,9 +4,9 @@
 
 use ecoshift::experiment::Experiment;
 use ecoshift::registry::StrategyKind;
-use ecoshift::runner::{
-    gather_experiment, read_shard_records, run_experiment, BenchOptions, Paths,
-};
+use ecoshift::results::{Paths, ResultsDir};
+use ecoshift::runner::{gather_experiment, run_experiment, BenchOptions};
+use ecoshift::shard::read_shard_records;
 use ecoshift::shard::Shard;
 use ecoshift_tests::{repo, scratch};
 use std::collections::BTreeSet;
@@ -104,7 +104,7 @@ fn shards_then_gather_equal_a_single_process_bench() {
         run_experiment(&exp, &sharded, &opts(Some(Shard { index: k, count: n }))).unwrap();
     }
     // Every run in exactly one shard.
-    let records = read_shard_records(&sharded, "quick");
+    let records = read_shard_records(&ResultsDir::new(&sharded, "quick"));
     assert_eq!(records.len(), n);
     assert!(records.iter().all(|r| r.finished));
     let all: Vec<&String> = records.iter().flat_map(|r| &r.keys).collect();

@@ -7,7 +7,8 @@
 
 use ecoshift::experiment::Experiment;
 use ecoshift::registry::StrategyKind;
-use ecoshift::runner::{execute, expand, Cache, Paths};
+use ecoshift::results::Paths;
+use ecoshift::runner::{execute, expand, Cache};
 use ecoshift_tests::repo;
 
 const EXP: &str = r#"

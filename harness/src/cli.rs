@@ -2,7 +2,8 @@
 
 use crate::experiment::Experiment;
 use crate::registry::{PredictorKind, StrategyKind};
-use crate::runner::{execute, run_experiment, write_run, BenchOptions, Cache, Paths, RunSpec};
+use crate::results::{Paths, ResultsDir, RunSpec};
+use crate::runner::{execute, run_experiment, write_run, BenchOptions, Cache};
 use crate::sim::LoopSettings;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
@@ -314,7 +315,10 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
     };
     let out = execute(&spec, "adhoc", paths, &Cache::default());
     if a.save {
-        write_run(&crate::runner::run_dir(paths, "adhoc", &out.row.key), &out)?;
+        write_run(
+            ResultsDir::new(paths, "adhoc").run(&out.row.key).path(),
+            &out,
+        )?;
     }
     let r = &out.row;
     if !r.ok {
@@ -787,7 +791,7 @@ pub fn slurm(paths: &Paths, a: SlurmArgs) -> Result<()> {
     if a.cpus_per_task == 0 {
         bail!("--cpus-per-task must be at least 1");
     }
-    let costs = crate::runner::estimated_costs(&specs);
+    let costs = crate::shard::estimated_costs(&specs);
     let items: Vec<(String, f64)> = keys.iter().cloned().zip(costs.iter().copied()).collect();
     let shard_of = crate::shard::partition(&items, n);
     let loads = crate::shard::loads(&items, &shard_of, n);
@@ -795,11 +799,7 @@ pub fn slurm(paths: &Paths, a: SlurmArgs) -> Result<()> {
     let max_load = loads.iter().copied().fold(0.0, f64::max);
     let missing: Vec<bool> = keys
         .iter()
-        .map(|k| {
-            !crate::runner::run_dir(paths, &exp.name, k)
-                .join("summary.json")
-                .is_file()
-        })
+        .map(|k| !ResultsDir::new(paths, &exp.name).run(k).summary().is_file())
         .collect();
     let mut todo_shards: Vec<usize> = shard_of
         .iter()

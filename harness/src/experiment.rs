@@ -16,6 +16,7 @@
 //! settings = { time_headway_s = 1.5 }  # the strategy's own settings table
 //! # predictor = "oracle"               # optional: this entry's predictor
 //! # safety_filter = false              # optional: overrides [loop] safety_filter
+//! # prediction_error = { kind = "noise", level = 2.0 }  # optional, with predictor = "oracle"
 //! [[sweeps]]                           # optional: vehicle variants, see `sweep`
 //! name = "eta"
 //! field = "transmission.efficiency"
@@ -134,7 +135,7 @@ impl Experiment {
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         }
         check_loop(&exp.loop_settings, path)?;
-        check_distinct_presets(&exp.strategies, path)?;
+        check_distinct_presets(&exp, path)?;
         check_prediction_errors(&exp, path)?;
         for s in &exp.strategies {
             s.kind
@@ -188,10 +189,18 @@ fn check_loop(l: &crate::sim::LoopSettings, path: &Path) -> Result<()> {
 
 /// Results are tabulated by strategy and preset, so two entries of one kind and
 /// preset must run the same thing (they may select different vehicles or
-/// suites, as `paper.toml` does); an entry that changes its settings, predictor
-/// or `safety_filter` needs a preset name of its own, else its rows would be
-/// pooled with the other's under one label.
-fn check_distinct_presets(strategies: &[StrategySpec], path: &Path) -> Result<()> {
+/// suites, as `paper.toml` does); an entry that changes its settings, predictor,
+/// `prediction_error` or `safety_filter` needs a preset name of its own, else its
+/// rows would be pooled with the other's under one label. Predictor and filter
+/// are compared as they run (an entry naming the experiment's own is the same).
+fn check_distinct_presets(exp: &Experiment, path: &Path) -> Result<()> {
+    let strategies = &exp.strategies;
+    let runs_as = |s: &StrategySpec| {
+        (
+            s.predictor.unwrap_or(exp.predictor),
+            s.loop_settings(&exp.loop_settings).safety_filter,
+        )
+    };
     for (i, s) in strategies.iter().enumerate() {
         let same_label = strategies[..i]
             .iter()
@@ -199,11 +208,11 @@ fn check_distinct_presets(strategies: &[StrategySpec], path: &Path) -> Result<()
         if let Some(j) = same_label {
             let o = &strategies[j];
             if o.settings != s.settings
-                || o.predictor != s.predictor
-                || o.safety_filter != s.safety_filter
+                || runs_as(o) != runs_as(s)
+                || o.prediction_error != s.prediction_error
             {
                 bail!(
-                    "{}: strategies[{i}]: `{}` preset `{}` is already strategies[{j}] with other settings, predictor or safety_filter; give this entry its own `preset` name",
+                    "{}: strategies[{i}]: `{}` preset `{}` is already strategies[{j}] with other settings, predictor, prediction_error or safety_filter; give this entry its own `preset` name",
                     path.display(),
                     s.kind.name(),
                     s.preset
@@ -311,7 +320,7 @@ mod tests {
     #[test]
     fn the_stress_experiment_runs_every_strategy_with_and_without_the_filter() {
         let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-        let paths = crate::runner::Paths::new(root.clone());
+        let paths = crate::results::Paths::new(root.clone());
         let exp = Experiment::load(&paths.experiment("stress")).unwrap();
         let runs = crate::runner::expand(&exp, &paths).unwrap();
         let mut by_kind: std::collections::BTreeMap<&str, (usize, usize)> = Default::default();

@@ -8,7 +8,7 @@
 //! from the inputs, never from runs, so it changes no run key and rewriting it
 //! on a resumed bench costs no rerun.
 
-use crate::runner::{Paths, RunSpec};
+use crate::results::{file, Paths, RunSpec};
 use anyhow::{Context, Result};
 use ecoshift_models::scenario::{manifest, Signal};
 use ecoshift_models::vehicle_override::load_with_overrides;
@@ -17,7 +17,6 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-pub const FILE: &str = "figure_inputs.json";
 /// Bumped when a field changes meaning; the report refuses other versions.
 pub const FORMAT: u32 = 1;
 
@@ -212,15 +211,18 @@ pub fn collect(paths: &Paths, specs: &[RunSpec]) -> FigureInputs {
 pub fn record(paths: &Paths, exp: &str, specs: &[RunSpec]) -> Result<()> {
     let fi = collect(paths, specs);
     // Compact: the grids are most of it, and nobody reads them by eye.
-    crate::table::write_atomic(&paths.results(exp).join(FILE), &serde_json::to_vec(&fi)?)
+    crate::table::write_atomic(
+        &paths.results(exp).join(file::FIGURE_INPUTS),
+        &serde_json::to_vec(&fi)?,
+    )
 }
 
 /// Reads the results folder's figure inputs: `Ok(None)` when results predate
 /// them, an error when the file is damaged (its digest is in `tables.json`).
 pub fn load(dir: &Path) -> Result<Option<FigureInputs>> {
-    let f = dir.join(FILE);
+    let f = dir.join(file::FIGURE_INPUTS);
     // First: a file `tables.json` lists must be there and intact.
-    crate::resume::check_gathered(dir, FILE)?;
+    crate::resume::check_gathered(dir, file::FIGURE_INPUTS)?;
     if !f.is_file() {
         return Ok(None);
     }

@@ -98,7 +98,7 @@ fn real_main() -> Result<()> {
         },
         (None, Err(e)) => return Err(e),
     };
-    let mut paths = ecoshift::runner::Paths::new(root);
+    let mut paths = ecoshift::results::Paths::new(root);
     if let Some(out) = args.out {
         std::fs::create_dir_all(&out)?;
         paths.out = out;

@@ -3,7 +3,7 @@
 
 use crate::gate::{self, instructions, work, GateFile};
 use crate::instances::{self, record};
-use crate::runner::Paths;
+use crate::results::Paths;
 use anyhow::{bail, Context, Result};
 use clap::{Subcommand, ValueEnum};
 use ecoshift_models::Vehicle;

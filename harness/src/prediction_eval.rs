@@ -2,7 +2,7 @@
 //! horizons 1–10 s per predictor and connected-vehicle share, coverage of ±βσ,
 //! written as tables and an RMSE-vs-horizon figure.
 
-use crate::runner::Paths;
+use crate::results::Paths;
 use crate::table::{rows_to_df, write_csv, write_parquet};
 use anyhow::Result;
 use ecoshift_models::scenario::manifest;

@@ -18,7 +18,7 @@
 //! experiments' `figure_inputs.json` stay as they were.
 
 use crate::registry::PredictorKind;
-use crate::runner::RunSpec;
+use crate::results::RunSpec;
 use ecoshift_models::scenario::{manifest, Scenario};
 use ecoshift_prediction::eval::{rmse_at, EvalSettings, HorizonRmse};
 use ecoshift_prediction::PredictionError;
@@ -173,7 +173,8 @@ pub fn collect(specs: &[RunSpec]) -> Vec<PredictionPoint> {
 mod tests {
     use super::*;
     use crate::experiment::Experiment;
-    use crate::runner::{expand, Paths};
+    use crate::results::Paths;
+    use crate::runner::expand;
 
     fn repo() -> Paths {
         Paths::new(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(".."))

@@ -5,8 +5,10 @@
 //! mid-run) but a truncated or corrupted summary or Parquet file (a full disk, a
 //! damaged copy, a hand edit): such a run is redone, with a warning naming the file.
 //! Summaries from before `files` existed are checked by reading their tables.
+//! [`completed_runs`] (for the runner) and [`read_summaries`] (for the report)
+//! read only the runs that check out.
 
-use crate::results::{file, RunRow};
+use crate::results::{file, Paths, ResultsDir, RunRow};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -155,6 +157,47 @@ pub fn check_run(dir: &Path, key: &str) -> RunState {
         Some(p) => RunState::Corrupt(p),
         None => RunState::Complete(Box::new(row)),
     }
+}
+
+/// The completed runs among `keys`, and the keys that need running: no summary,
+/// or files that fail [`check_run`] (each reported as a warning).
+pub fn completed_runs(paths: &Paths, exp: &str, keys: &[String]) -> (Vec<RunRow>, Vec<String>) {
+    let mut done = Vec::new();
+    let mut todo = Vec::new();
+    for k in keys {
+        match check_run(ResultsDir::new(paths, exp).run(k).path(), k) {
+            RunState::Complete(row) => done.push(*row),
+            RunState::Missing => todo.push(k.clone()),
+            RunState::Corrupt(why) => {
+                tracing::warn!("{why}; the run will be redone");
+                todo.push(k.clone());
+            }
+        }
+    }
+    (done, todo)
+}
+
+/// Reads every completed run's summary of an experiment. A run whose files fail
+/// [`check_run`] is an error naming the file (a report must not
+/// show damaged numbers); a run without a summary is skipped.
+pub fn read_summaries(paths: &Paths, exp: &str) -> anyhow::Result<Vec<RunRow>> {
+    let dir = ResultsDir::new(paths, exp).runs();
+    let mut rows = Vec::new();
+    let Ok(rd) = std::fs::read_dir(&dir) else {
+        return Ok(rows);
+    };
+    for e in rd.flatten().filter(|e| e.path().is_dir()) {
+        let key = e.file_name().to_string_lossy().into_owned();
+        match check_run(&e.path(), &key) {
+            RunState::Complete(row) => rows.push(*row),
+            RunState::Missing => {}
+            RunState::Corrupt(why) => {
+                anyhow::bail!("{why}; run `bench {exp}` to redo the run")
+            }
+        }
+    }
+    rows.sort_by(|a: &RunRow, b| a.key.cmp(&b.key));
+    Ok(rows)
 }
 
 #[cfg(test)]

@@ -7,14 +7,10 @@ use crate::experiment::Experiment;
 use crate::metrics::{compute, RunMetrics};
 use crate::registry::PredictorKind;
 use crate::results::{file, write_expected_runs, ResultsDir, RunDir};
+use crate::results::{overrides_json, Paths, RunRow, RunSpec};
 use crate::sim::{run_closed_loop, CycleRecord, LoopSettings};
 use crate::sweep::variants;
 use crate::table::{rows_to_df, write_csv, write_json};
-// Until every caller names crate::results (issue 29).
-pub use crate::results::{
-    overrides_json, read_expected_runs, Paths, RunRow, RunSpec, EXPECTED_RUNS_FILE as EXPECTED_RUNS,
-};
-pub use crate::shard::estimated_costs;
 use anyhow::{bail, Context, Result};
 use ecoshift_models::scenario::{manifest, Scenario};
 use ecoshift_models::strategy::Artifact;
@@ -244,10 +240,6 @@ fn failed(mut row: RunRow, error: String, ls: &LoopSettings) -> RunOutput {
     }
 }
 
-pub fn run_dir(paths: &Paths, exp: &str, key: &str) -> PathBuf {
-    ResultsDir::new(paths, exp).run(key).path().to_owned()
-}
-
 /// Writes a run's tables, then its `summary.json` naming their SHA-256
 /// ([`crate::resume`]). A rerun first removes the old summary, so a kill while the
 /// new tables are written leaves the run incomplete, never half old, half new.
@@ -318,24 +310,6 @@ struct SummaryFile<'a> {
     row_sha256: String,
 }
 
-/// The completed runs among `keys`, and the keys that need running: no summary,
-/// or files that fail [`crate::resume::check_run`] (each reported as a warning).
-pub fn completed_runs(paths: &Paths, exp: &str, keys: &[String]) -> (Vec<RunRow>, Vec<String>) {
-    let mut done = Vec::new();
-    let mut todo = Vec::new();
-    for k in keys {
-        match crate::resume::check_run(&run_dir(paths, exp, k), k) {
-            crate::resume::RunState::Complete(row) => done.push(*row),
-            crate::resume::RunState::Missing => todo.push(k.clone()),
-            crate::resume::RunState::Corrupt(why) => {
-                tracing::warn!("{why}; the run will be redone");
-                todo.push(k.clone());
-            }
-        }
-    }
-    (done, todo)
-}
-
 #[derive(Serialize)]
 struct StepOut<'a> {
     key: &'a str,
@@ -350,33 +324,10 @@ struct CycleOut<'a> {
     cycle: &'a CycleRecord,
 }
 
-/// Reads every completed run's summary of an experiment. A run whose files fail
-/// [`crate::resume::check_run`] is an error naming the file (a report must not
-/// show damaged numbers); a run without a summary is skipped.
-pub fn read_summaries(paths: &Paths, exp: &str) -> Result<Vec<RunRow>> {
-    let dir = ResultsDir::new(paths, exp).runs();
-    let mut rows = Vec::new();
-    let Ok(rd) = std::fs::read_dir(&dir) else {
-        return Ok(rows);
-    };
-    for e in rd.flatten().filter(|e| e.path().is_dir()) {
-        let key = e.file_name().to_string_lossy().into_owned();
-        match crate::resume::check_run(&e.path(), &key) {
-            crate::resume::RunState::Complete(row) => rows.push(*row),
-            crate::resume::RunState::Missing => {}
-            crate::resume::RunState::Corrupt(why) => {
-                anyhow::bail!("{why}; run `bench {exp}` to redo the run")
-            }
-        }
-    }
-    rows.sort_by(|a: &RunRow, b| a.key.cmp(&b.key));
-    Ok(rows)
-}
-
 /// Gathers per-run files into the experiment-level tables.
 pub fn gather(paths: &Paths, exp: &str, keys: &[String]) -> Result<()> {
     // Only runs that pass the resume check: a damaged run is never gathered.
-    let (mut rows, _) = completed_runs(paths, exp, keys);
+    let (mut rows, _) = crate::resume::completed_runs(paths, exp, keys);
     rows.sort_by(|a, b| a.key.cmp(&b.key));
     let dir = ResultsDir::new(paths, exp);
     let mut digests = crate::resume::FileDigests::new();
@@ -469,7 +420,7 @@ pub fn run_experiment(
     let redo: std::collections::HashSet<String> = if opts.rerun {
         keys.iter().cloned().collect()
     } else {
-        completed_runs(paths, &exp.name, &keys)
+        crate::resume::completed_runs(paths, &exp.name, &keys)
             .1
             .into_iter()
             .collect()
@@ -565,7 +516,7 @@ pub fn run_experiment(
 pub fn missing_runs(exp: &Experiment, paths: &Paths) -> Result<(Vec<String>, Vec<String>)> {
     let specs = expand(exp, paths)?;
     let keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();
-    let (_, missing) = completed_runs(paths, &exp.name, &keys);
+    let (_, missing) = crate::resume::completed_runs(paths, &exp.name, &keys);
     Ok((keys, missing))
 }
 

@@ -9,7 +9,8 @@ mod common;
 use common::repo;
 
 use ecoshift::registry::StrategyKind;
-use ecoshift::runner::{read_summaries, Paths, EXPECTED_RUNS};
+use ecoshift::results::{file::EXPECTED_RUNS, Paths};
+use ecoshift::resume::read_summaries;
 use std::path::Path;
 use std::process::Command;
 

@@ -121,11 +121,11 @@ fn report_reads_only_the_moved_results_folder() {
 
     // Results from before figure_inputs.json: the report names what it cannot draw.
     let res = moved.join("results").join(EXP);
-    std::fs::remove_file(res.join(ecoshift::figure_inputs::FILE)).unwrap();
+    std::fs::remove_file(res.join(ecoshift::results::file::FIGURE_INPUTS)).unwrap();
     let index = res.join("tables.json");
     let mut t: serde_json::Map<String, serde_json::Value> =
         serde_json::from_str(&std::fs::read_to_string(&index).unwrap()).unwrap();
-    t.remove(ecoshift::figure_inputs::FILE);
+    t.remove(ecoshift::results::file::FIGURE_INPUTS);
     std::fs::write(&index, serde_json::to_string(&t).unwrap()).unwrap();
     let old = report_in(&moved);
     for title in [

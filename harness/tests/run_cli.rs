@@ -6,7 +6,8 @@ mod common;
 use common::{repo, scratch};
 
 use ecoshift::experiment::Experiment;
-use ecoshift::runner::{read_summaries, Paths};
+use ecoshift::results::Paths;
+use ecoshift::resume::read_summaries;
 use std::path::Path;
 use std::process::Command;
 

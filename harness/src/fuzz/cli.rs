@@ -1,6 +1,6 @@
 //! `ecoshift fuzz [--cases N] [--seed S] [--parser NAME]`.
 
-use crate::runner::Paths;
+use crate::results::Paths;
 use anyhow::{bail, Result};
 
 #[derive(clap::Args)]

@@ -5,7 +5,7 @@
 //! silent success with wrong numbers.
 
 use super::targets::Outcome;
-use crate::runner::Paths;
+use crate::results::Paths;
 use std::path::{Path, PathBuf};
 
 const EXP: &str = "fuzz-results";
@@ -48,7 +48,7 @@ pub fn files(work: &Path) -> Vec<PathBuf> {
         "cycles.parquet",
         "provenance.json",
         "tables.json",
-        crate::figure_inputs::FILE,
+        crate::results::file::FIGURE_INPUTS,
     ]
     .iter()
     .map(|f| res.join(f))

@@ -12,7 +12,7 @@
 //! baseline. The work-count gate still runs in that case.
 
 use super::{replay, GateFile};
-use crate::runner::Paths;
+use crate::results::Paths;
 use anyhow::{anyhow, bail, Context, Result};
 use ecoshift_models::recorded::RecordedCycle;
 use ecoshift_models::strategy::{Plan, Strategy};

@@ -10,7 +10,7 @@
 //! `gate work --update` rewrites the baseline.
 
 use super::{replay, GateFile};
-use crate::runner::Paths;
+use crate::results::Paths;
 use anyhow::{anyhow, Context, Result};
 use ecoshift_models::recorded::RecordedCycle;
 use ecoshift_models::strategy::SolveStatus;

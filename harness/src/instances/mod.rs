@@ -10,7 +10,7 @@
 pub mod classify;
 pub mod record;
 
-use crate::runner::Paths;
+use crate::results::Paths;
 use anyhow::{anyhow, bail, Result};
 use ecoshift_models::recorded::{self, RecordedCycle};
 use ecoshift_models::Vehicle;

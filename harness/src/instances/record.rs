@@ -10,7 +10,7 @@
 
 use super::classify::{classify, SITUATIONS};
 use crate::registry::{PredictorKind, StrategyKind};
-use crate::runner::Paths;
+use crate::results::Paths;
 use crate::sim::{run_closed_loop_observed, LoopSettings};
 use anyhow::{anyhow, bail, Result};
 use ecoshift_models::closed_loop::{LoopObserver, PlanTiming};

@@ -14,7 +14,7 @@
 
 use super::tables::{label, wh_per_km};
 use super::ReportData;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use anyhow::Result;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;

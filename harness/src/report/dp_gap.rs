@@ -15,7 +15,7 @@
 
 use super::compare::change;
 use super::ReportData;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 
 /// Violation time a run may spend beyond dp's on the same run and still count as
 /// keeping dp's spacing bound [s]: five 0.1 s plant steps, below which the
@@ -54,12 +54,22 @@ pub fn gap_to_dp(data: &ReportData, rs: &[&RunRow]) -> DpGap {
     let (mut fell_runs, mut fell_cycles) = (0usize, 0u64);
     let mut kept = true;
     for r in rs {
-        let Some(dp) = data.rows.iter().find(|d| {
+        // dp in the same loop: with the safety filter as the row had it (the
+        // stress suite runs both), its default preset if that ran so, else
+        // the dp entry that did.
+        let same_loop = |d: &&RunRow| {
             d.ok && d.strategy == "dp"
-                && d.preset == "default"
                 && d.scenario == r.scenario
                 && d.vehicle == r.vehicle
-        }) else {
+                && d.safety_filter == r.safety_filter
+        };
+        let dp = data
+            .rows
+            .iter()
+            .filter(same_loop)
+            .find(|d| d.preset == "default")
+            .or_else(|| data.rows.iter().find(same_loop));
+        let Some(dp) = dp else {
             return DpGap::NoDp;
         };
         if dp.metrics.fallbacks > 0 {
@@ -135,6 +145,24 @@ mod tests {
         let cell = gap_to_dp(&d, &[&r]).cell();
         assert!(cell.starts_with("not a bound here: 32.2 s"), "{cell}");
         assert!(cell.contains("-3.00 % vs dp"), "{cell}");
+    }
+
+    #[test]
+    fn an_unfiltered_run_is_compared_with_the_unfiltered_dp() {
+        // As on the stress suite: dp with the filter fell back, dp without did not.
+        let (mut d, _) = dp_and(row("nmpc", "s/a", "single-speed", 5.0, 97.0), 0.0, 128);
+        d.rows[0].safety_filter = true;
+        let mut free_dp = row("dp", "s/a", "single-speed", 5.0, 100.0);
+        free_dp.preset = "unfiltered".into();
+        d.rows.push(free_dp);
+        let mut r = d.rows[1].clone();
+        r.preset = "unfiltered".into();
+        assert_eq!(gap_to_dp(&d, &[&r]), DpGap::Gap("-3.00 %".into()));
+        let mut filtered = r.clone();
+        filtered.safety_filter = true;
+        assert!(gap_to_dp(&d, &[&filtered])
+            .cell()
+            .contains("dp fell back (128 cycles"));
     }
 
     #[test]

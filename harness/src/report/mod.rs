@@ -29,7 +29,8 @@ mod test_rows;
 mod violations;
 mod work;
 
-use crate::runner::{read_summaries, run_dir, Paths, RunRow};
+use crate::results::{file, Paths, ResultsDir, RunRow};
+use crate::resume::read_summaries;
 use crate::table::read_parquet;
 use anyhow::Result;
 use polars::prelude::DataFrame;
@@ -60,18 +61,18 @@ impl ReportData {
     pub fn load(paths: &Paths, exp: &str) -> Result<Self> {
         let rows = read_summaries(paths, exp)?;
         let dir = paths.results(exp);
-        let cycles = dir.join("cycles.parquet");
+        let cycles = dir.join(file::CYCLES_PARQUET);
         let cycles = if cycles.is_file() {
-            crate::resume::check_gathered(&dir, "cycles.parquet")?;
+            crate::resume::check_gathered(&dir, file::CYCLES_PARQUET)?;
             Some(read_parquet(&cycles)?)
         } else {
             None
         };
         // Optional, but a damaged one is an error, not a report without provenance
         // (or with an edited one: its digest is in tables.json).
-        let prov = dir.join("provenance.json");
+        let prov = dir.join(file::PROVENANCE);
         if prov.is_file() {
-            crate::resume::check_gathered(&dir, "provenance.json")?;
+            crate::resume::check_gathered(&dir, file::PROVENANCE)?;
         }
         let provenance = match std::fs::read(&prov) {
             Err(_) => None,
@@ -80,7 +81,7 @@ impl ReportData {
             })?),
         };
         let figure_inputs = crate::figure_inputs::load(&dir)?;
-        let recorded = std::fs::read_to_string(dir.join("experiment.toml"))
+        let recorded = std::fs::read_to_string(dir.join(file::EXPERIMENT))
             .ok()
             .and_then(|t| toml::from_str::<crate::experiment::Experiment>(&t).ok());
         let sweeps = recorded
@@ -109,7 +110,7 @@ impl ReportData {
 
     /// The plant steps of one run (None if the run has no steps file).
     pub fn steps(&self, paths: &Paths, key: &str) -> Option<DataFrame> {
-        read_parquet(&run_dir(paths, &self.experiment, key).join("steps.parquet")).ok()
+        read_parquet(&ResultsDir::new(paths, &self.experiment).run(key).steps()).ok()
     }
 }
 
@@ -140,22 +141,22 @@ fn list_keys(keys: &[String], indent: &str) -> String {
 /// The run keys a report of `exp` must cover, or an error when there is no such
 /// experiment or no results folder for it. Nothing is written.
 ///
-/// The keys are those the last bench recorded ([`crate::runner::EXPECTED_RUNS`]:
+/// The keys are those the last bench recorded ([`crate::results::file::EXPECTED_RUNS`]:
 /// `runner::expand` + `RunSpec::key` of the experiment it ran); results benched
 /// before that record expand the `experiment.toml` recorded beside them, else
 /// `experiments/<exp>.toml`.
 pub fn expected_runs(paths: &Paths, exp: &str) -> Result<Vec<String>> {
-    let file = paths.experiment(exp);
+    let experiment_file = paths.experiment(exp);
     let dir = paths.results(exp);
-    let recorded = dir.join("experiment.toml");
-    if !file.is_file() && !recorded.is_file() {
+    let recorded = dir.join(file::EXPERIMENT);
+    if !experiment_file.is_file() && !recorded.is_file() {
         let experiments = paths.root.join("experiments");
         let known = crate::experiment::available(&experiments);
         let benched: Vec<String> = std::fs::read_dir(paths.results_root())
             .into_iter()
             .flatten()
             .flatten()
-            .filter(|e| e.path().join("experiment.toml").is_file())
+            .filter(|e| e.path().join(file::EXPERIMENT).is_file())
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .filter(|n| !known.contains(n))
             .collect::<std::collections::BTreeSet<_>>()
@@ -163,7 +164,7 @@ pub fn expected_runs(paths: &Paths, exp: &str) -> Result<Vec<String>> {
             .collect();
         let mut msg = format!(
             "no experiment `{exp}`: {} does not exist (nor results benched from it, {})",
-            file.display(),
+            experiment_file.display(),
             recorded.display()
         );
         if known.is_empty() {
@@ -183,8 +184,8 @@ pub fn expected_runs(paths: &Paths, exp: &str) -> Result<Vec<String>> {
     }
     if !dir.is_dir() {
         // A broken experiment file (a name that is not its file's) says so first.
-        if file.is_file() {
-            crate::experiment::Experiment::load(&file)?;
+        if experiment_file.is_file() {
+            crate::experiment::Experiment::load(&experiment_file)?;
         }
         anyhow::bail!(
             "{}: no results for experiment `{exp}` (the folder does not exist); `ecoshift bench {exp}` runs it",
@@ -202,13 +203,13 @@ pub fn expected_runs(paths: &Paths, exp: &str) -> Result<Vec<String>> {
         toml::from_str::<crate::experiment::Experiment>(&text)
             .map_err(|e| anyhow::anyhow!("{}: {}", recorded.display(), e.message()))?
     } else {
-        crate::experiment::Experiment::load(&file)?
+        crate::experiment::Experiment::load(&experiment_file)?
     };
     let specs = crate::runner::expand(&e, paths).map_err(|err| {
         anyhow::anyhow!(
             "{err:#}: {} has no {} (benched before it was recorded) and the experiment's runs cannot be listed here; `ecoshift bench {exp} --gather` in the repository records them",
             dir.display(),
-            crate::runner::EXPECTED_RUNS
+            crate::results::file::EXPECTED_RUNS
         )
     })?;
     let mut keys: Vec<String> = specs.iter().map(|s| s.key(paths)).collect();

@@ -10,7 +10,7 @@ use super::compare::{change_pct, signed_pct};
 use super::tables::{intensity_on, label};
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use std::collections::BTreeMap;
 
 /// The three-speed with the single-speed's gearbox efficiency (vehicles/three-speed-eta93.toml).

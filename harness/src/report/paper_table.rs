@@ -17,7 +17,7 @@ use super::tables::{intensity_on, label, suite_intensity, wh_per_km};
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
 use crate::metrics::format_duration;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use std::fmt::Write;
 
 /// The eco-driving MPCs whose three-speed runs the paper's saving compares.

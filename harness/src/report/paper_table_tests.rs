@@ -63,7 +63,7 @@ fn every_eco_mpc_that_ran_gets_its_own_saving_on_its_own_runs() {
 
 /// The oracle rows of a suite where dp loses on the three-speed and gains at
 /// equal efficiency, the follower loses more, and miqp stopped at the limit.
-fn gearbox_rows() -> Vec<crate::runner::RunRow> {
+fn gearbox_rows() -> Vec<crate::results::RunRow> {
     let mut rows = vec![
         row("dp", "paper-sumo/run-01", "single-speed", 5.0, 100.0),
         row("dp", "paper-sumo/run-01", "three-speed", 5.0, 126.5),

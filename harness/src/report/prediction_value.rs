@@ -7,7 +7,7 @@
 use super::tables::wh_per_km;
 use super::ReportData;
 use crate::prediction_value::PredictionPoint;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use anyhow::Result;
 use std::collections::BTreeMap;
 use std::fmt::Write;

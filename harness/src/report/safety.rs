@@ -16,7 +16,7 @@
 
 use super::tables::label;
 use super::ReportData;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use crate::safety::signal::LINE_MARGIN_M;
 use crate::safety::LEAD_WORST_DECEL_M_S2;
 use std::collections::BTreeMap;

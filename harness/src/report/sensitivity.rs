@@ -17,7 +17,7 @@ use super::figures::sensitivity_fig::Line;
 use super::tables::{label, wh_per_km};
 use super::ReportData;
 use super::SINGLE_SPEED;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use anyhow::Result;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write;

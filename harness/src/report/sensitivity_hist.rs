@@ -12,7 +12,7 @@ use super::plot::{pe, render};
 use super::sensitivity::{eta_of, extras_of, map_of};
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
-use crate::runner::{Paths, RunRow};
+use crate::results::{Paths, RunRow};
 use crate::table::f64_col;
 use anyhow::Result;
 use plotters::prelude::*;

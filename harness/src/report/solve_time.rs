@@ -7,7 +7,7 @@ use super::ReportData;
 use crate::metrics::{
     format_duration, over_budget, over_budget_rule, percentile, GapStats, OVER_BUDGET_TOLERANCE_S,
 };
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::BTreeMap;
 use std::fmt::Write;

@@ -7,7 +7,7 @@
 use super::tables::label;
 use super::tables::wh_per_km;
 use super::ReportData;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 

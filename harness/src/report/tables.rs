@@ -7,7 +7,7 @@ use super::compare::change;
 use super::dp_gap::{gap_to_dp, rule};
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 

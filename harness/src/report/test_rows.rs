@@ -2,7 +2,7 @@
 
 use super::ReportData;
 use crate::metrics::RunMetrics;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 
 /// A completed run; `dp` is marked oracle, as the runner marks it.
 pub fn row(strategy: &str, scenario: &str, vehicle: &str, ms: f64, wh: f64) -> RunRow {

@@ -8,7 +8,7 @@
 use super::tables::label;
 use super::ReportData;
 use crate::metrics::SpacingLimits;
-use crate::runner::{Paths, RunRow};
+use crate::results::{Paths, RunRow};
 use crate::table::f64_col;
 use anyhow::Result;
 use polars::prelude::DataFrame;

@@ -6,7 +6,7 @@
 use super::tables::label;
 use super::ReportData;
 use crate::metrics::percentile;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::BTreeMap;
 use std::fmt::Write;

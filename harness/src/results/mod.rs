@@ -22,8 +22,6 @@ mod row;
 mod spec;
 
 pub use expected::{read_expected_runs, write_expected_runs, ExpectedRuns};
-/// The name of `expected_runs.json` (= [`file::EXPECTED_RUNS`]).
-pub const EXPECTED_RUNS_FILE: &str = file::EXPECTED_RUNS;
 pub use row::RunRow;
 pub use spec::{overrides_json, RunSpec};
 

@@ -3,7 +3,8 @@
 #![allow(dead_code)] // each test crate uses its own part
 
 use ecoshift::experiment::Experiment;
-use ecoshift::runner::{run_experiment, BenchOptions, BenchSummary, Paths};
+use ecoshift::results::Paths;
+use ecoshift::runner::{run_experiment, BenchOptions, BenchSummary};
 use std::path::{Path, PathBuf};
 
 /// The repository root (experiments/, scenarios/, vehicles/).

@@ -5,7 +5,7 @@
 use super::super::tables::label;
 use super::super::ReportData;
 use super::select::{optimizing, time_limit_note, vehicle_label};
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -12,7 +12,7 @@ use super::looks::{looks, slots};
 use super::select::{run_label, time_limit_note};
 use super::style::{Look, Style};
 use super::Figure;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::collections::BTreeMap;

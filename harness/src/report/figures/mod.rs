@@ -31,7 +31,7 @@ mod states;
 pub(super) mod style;
 
 use super::ReportData;
-use crate::runner::Paths;
+use crate::results::Paths;
 use anyhow::Result;
 use std::path::Path;
 

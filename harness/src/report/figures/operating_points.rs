@@ -13,7 +13,7 @@ use super::maps::{colour_bar, motor_map_axes, ColourBar, BAR_AREA};
 use super::select::{compared, run_label, vehicle};
 use super::style::markers;
 use super::Figure;
-use crate::runner::Paths;
+use crate::results::Paths;
 use plotters::prelude::*;
 use std::path::Path;
 

@@ -6,7 +6,7 @@
 
 use super::super::tables::label;
 use super::select::optimizing;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// (scenario, vehicle, seed).

@@ -1,6 +1,6 @@
 use super::*;
 use crate::report::test_rows::row;
-use crate::runner::RunRow;
+use crate::results::RunRow;
 
 #[test]
 fn profile_uses_only_common_problems_and_leaves_out_follower_and_oracle() {

@@ -7,7 +7,7 @@ use super::super::tables::label;
 use super::super::ReportData;
 use crate::figure_inputs::{FigureInputs, VehicleFigure};
 use crate::registry::StrategyKind;
-use crate::runner::{Paths, RunRow};
+use crate::results::{Paths, RunRow};
 use crate::table::f64_col;
 use std::collections::BTreeMap;
 
@@ -17,7 +17,7 @@ pub fn inputs(data: &ReportData) -> anyhow::Result<&FigureInputs> {
         anyhow::anyhow!(
             "results/{0}/{1} is missing (results benched before the report recorded its inputs); `bench {0}` writes it without rerunning any run",
             data.experiment,
-            crate::figure_inputs::FILE
+            crate::results::file::FIGURE_INPUTS
         )
     })
 }
@@ -30,7 +30,7 @@ pub fn vehicle<'a>(data: &'a ReportData, name: &str) -> anyhow::Result<&'a Vehic
         });
         anyhow::anyhow!(
             "{} records no vehicle `{name}`{why}",
-            crate::figure_inputs::FILE
+            crate::results::file::FIGURE_INPUTS
         )
     })
 }

@@ -13,7 +13,7 @@ use super::ratio::engaged_ratio;
 use super::select::{compared, gears, run_label, Series};
 use super::style::{line, Look, Style};
 use super::Figure;
-use crate::runner::Paths;
+use crate::results::Paths;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -32,7 +32,7 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
         return Ok(None);
     };
     let ((ra, a), (rb, b)) = (&cmp.multi, &cmp.single);
-    let name = |r: &crate::runner::RunRow| {
+    let name = |r: &crate::results::RunRow| {
         let g = gears(data, &r.vehicle).unwrap_or(0);
         let v = super::super::sensitivity::without_as_file(&r.vehicle);
         format!("{v} ({g} gear{})", if g == 1 { "" } else { "s" })
