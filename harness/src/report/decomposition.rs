@@ -12,8 +12,9 @@
 //! Every step is taken over the scenarios the controller ran (miqp: two), so a
 //! row's steps sum to its own gap. `dp-mpc` itself has no model or solver step.
 
-use super::tables::{label, wh_per_km};
+use super::tables::wh_per_km;
 use super::ReportData;
+use crate::results::label;
 use crate::results::RunRow;
 use anyhow::Result;
 use std::collections::{BTreeMap, BTreeSet};

@@ -7,9 +7,10 @@
 
 use super::breakeven::{break_even, BreakEven};
 use super::compare::{change_pct, signed_pct};
-use super::tables::{intensity_on, label};
+use super::tables::intensity_on;
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
+use crate::results::label;
 use crate::results::RunRow;
 use std::collections::BTreeMap;
 

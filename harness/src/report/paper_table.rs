@@ -13,10 +13,11 @@ use super::paper_causes::{
     causes, dp_break_even, dp_equal_eta_why, dp_own_why, dp_vs_single, follower_why, time_limited,
     BREAK_EVEN_ELSEWHERE, THREE_SPEED_EQUAL_ETA,
 };
-use super::tables::{intensity_on, label, suite_intensity, wh_per_km};
+use super::tables::{intensity_on, suite_intensity, wh_per_km};
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
 use crate::metrics::format_duration;
+use crate::results::label;
 use crate::results::RunRow;
 use std::fmt::Write;
 

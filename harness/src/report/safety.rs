@@ -14,8 +14,8 @@
 //! both rows side by side, so the unfiltered collisions stand beside the
 //! filtered ones.
 
-use super::tables::label;
 use super::ReportData;
+use crate::results::label;
 use crate::results::RunRow;
 use crate::safety::signal::LINE_MARGIN_M;
 use crate::safety::LEAD_WORST_DECEL_M_S2;

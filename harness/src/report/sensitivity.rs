@@ -14,9 +14,10 @@
 
 use super::breakeven::break_even;
 use super::figures::sensitivity_fig::Line;
-use super::tables::{label, wh_per_km};
+use super::tables::wh_per_km;
 use super::ReportData;
 use super::SINGLE_SPEED;
+use crate::results::label;
 use crate::results::RunRow;
 use anyhow::Result;
 use std::collections::{BTreeMap, BTreeSet};

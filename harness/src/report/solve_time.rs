@@ -2,11 +2,11 @@
 //! ([`groups`]): the paper table's solve-time figures are read from the same
 //! groups (issue 26 item 2), so the two can never disagree.
 
-use super::tables::label;
 use super::ReportData;
 use crate::metrics::{
     format_duration, over_budget, over_budget_rule, percentile, GapStats, OVER_BUDGET_TOLERANCE_S,
 };
+use crate::results::label;
 use crate::results::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::BTreeMap;

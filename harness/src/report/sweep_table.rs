@@ -4,9 +4,9 @@
 //! the order the experiment lists its sweep points (e.g. the shift-model
 //! ablation: `shift=0.5s` against `shift=0s`, its first value).
 
-use super::tables::label;
 use super::tables::wh_per_km;
 use super::ReportData;
+use crate::results::label;
 use crate::results::RunRow;
 use std::collections::BTreeMap;
 use std::fmt::Write;

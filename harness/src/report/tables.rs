@@ -7,20 +7,12 @@ use super::compare::change;
 use super::dp_gap::{gap_to_dp, rule};
 use super::ReportData;
 use super::{SINGLE_SPEED, THREE_SPEED};
-use crate::results::RunRow;
+use crate::results::{label, RunRow};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// Runs grouped by (suite, strategy-preset, vehicle, predictor).
 type GroupKey = (String, String, String, String);
-
-pub(super) fn label(r: &RunRow) -> String {
-    if r.preset == "default" {
-        r.strategy.clone()
-    } else {
-        format!("{}-{}", r.strategy, r.preset)
-    }
-}
 
 fn groups(rows: &[RunRow]) -> BTreeMap<GroupKey, Vec<&RunRow>> {
     let mut g: BTreeMap<GroupKey, Vec<&RunRow>> = BTreeMap::new();

@@ -5,9 +5,9 @@
 //! files: the same groups and labels as the energy and safety tables (a preset is
 //! its own row, never pooled with its strategy's default).
 
-use super::tables::label;
 use super::ReportData;
 use crate::metrics::SpacingLimits;
+use crate::results::label;
 use crate::results::{Paths, RunRow};
 use crate::table::f64_col;
 use anyhow::Result;

@@ -3,9 +3,9 @@
 //! let the plan's P_m drift from w_m·T_m (a minimizer books energy the
 //! plant never gives back wherever that envelope is loose) — read from the cycles table.
 
-use super::tables::label;
 use super::ReportData;
 use crate::metrics::percentile;
+use crate::results::label;
 use crate::results::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::BTreeMap;

@@ -22,7 +22,7 @@ mod row;
 mod spec;
 
 pub use expected::{read_expected_runs, write_expected_runs, ExpectedRuns};
-pub use row::RunRow;
+pub use row::{label, RunRow};
 pub use spec::{overrides_json, RunSpec};
 
 use std::path::{Path, PathBuf};

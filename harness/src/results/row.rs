@@ -34,3 +34,13 @@ pub struct RunRow {
     #[serde(flatten)]
     pub metrics: RunMetrics,
 }
+
+/// How every table and figure names a run's strategy: `strategy` for the
+/// default preset, else `strategy-preset` (the palette keys on it).
+pub fn label(r: &RunRow) -> String {
+    if r.preset == "default" {
+        r.strategy.clone()
+    } else {
+        format!("{}-{}", r.strategy, r.preset)
+    }
+}

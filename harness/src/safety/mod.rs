@@ -24,7 +24,7 @@ pub mod signal;
 
 pub use kinematics::{braking, min_gap_both_braking};
 
-use crate::metrics::SpacingLimits;
+use ecoshift_models::grid::SpacingLimits;
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::prediction::{SignalObs, VehicleObs};
 use ecoshift_models::Vehicle;

@@ -2,9 +2,9 @@
 //! solve times of the optimizing runs' cycles; pooled per base vehicle when a
 //! sweep's variants would make more lines than a legend can tell apart.
 
-use super::super::tables::label;
 use super::super::ReportData;
 use super::select::{optimizing, time_limit_note, vehicle_label};
+use crate::results::label;
 use crate::results::RunRow;
 use crate::table::{f64_col, str_col};
 use std::collections::{BTreeMap, BTreeSet};

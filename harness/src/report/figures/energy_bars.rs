@@ -4,7 +4,7 @@
 //! legend beside the panels.
 
 use super::super::plot::{pe, render};
-use super::super::tables::{label, wh_per_km};
+use super::super::tables::wh_per_km;
 use super::super::ReportData;
 use super::bars::{bar, row_name};
 use super::legend::{legend, legend_height, legend_width, Sample};
@@ -12,6 +12,7 @@ use super::looks::{looks, slots};
 use super::select::{run_label, time_limit_note};
 use super::style::{Look, Style};
 use super::Figure;
+use crate::results::label;
 use crate::results::RunRow;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -5,7 +5,6 @@
 //! map colour.
 
 use super::super::plot::{pe, ramp, render};
-use super::super::tables::label;
 use super::super::ReportData;
 use super::legend::{legend, Sample};
 use super::looks::looks;
@@ -13,6 +12,7 @@ use super::maps::{colour_bar, motor_map_axes, ColourBar, BAR_AREA};
 use super::select::{compared, run_label, vehicle};
 use super::style::markers;
 use super::Figure;
+use crate::results::label;
 use crate::results::Paths;
 use plotters::prelude::*;
 use std::path::Path;

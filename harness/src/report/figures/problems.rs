@@ -4,8 +4,8 @@
 //! follower plans in ~0 ms, so every other ratio to it would be huge; oracle
 //! runs are offline bounds).
 
-use super::super::tables::label;
 use super::select::optimizing;
+use crate::results::label;
 use crate::results::RunRow;
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -3,7 +3,6 @@
 //! problems [`super::problems`] selects.
 
 use super::super::plot::{pe, render};
-use super::super::tables::label;
 use super::super::ReportData;
 use super::legend::{legend, legend_height, legend_width, Sample};
 use super::looks::looks;
@@ -11,6 +10,7 @@ use super::problems::{ratios, select, MIN_PROBLEMS};
 use super::select::optimizing;
 use super::style::{line, Look};
 use super::Figure;
+use crate::results::label;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;

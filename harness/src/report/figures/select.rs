@@ -3,10 +3,10 @@
 //! `figure_inputs.json`, never from vehicle names.
 
 use super::super::sensitivity::without_as_file;
-use super::super::tables::label;
 use super::super::ReportData;
 use crate::figure_inputs::{FigureInputs, VehicleFigure};
 use crate::registry::StrategyKind;
+use crate::results::label;
 use crate::results::{Paths, RunRow};
 use crate::table::f64_col;
 use std::collections::BTreeMap;

@@ -5,7 +5,6 @@
 //! multi-speed share an axis instead of both reading "gear 1".
 
 use super::super::plot::{pe, render};
-use super::super::tables::label;
 use super::super::ReportData;
 use super::legend::{legend, legend_width, Sample};
 use super::looks::looks;
@@ -13,6 +12,7 @@ use super::ratio::engaged_ratio;
 use super::select::{compared, gears, run_label, Series};
 use super::style::{line, Look, Style};
 use super::Figure;
+use crate::results::label;
 use crate::results::Paths;
 use plotters::prelude::*;
 use std::path::Path;
