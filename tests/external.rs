@@ -285,6 +285,8 @@ fn in_a_bench_a_crashing_controller_is_a_failed_row_and_the_other_runs_go_on() {
         predictor: None,
         safety_filter: None,
         prediction_error: None,
+        cv_share: None,
+        guard: false,
         settings,
     };
     exp.strategies.retain(|s| s.kind == StrategyKind::Follower);

@@ -116,6 +116,8 @@ pub fn run_one(
             predictor: None,
             safety_filter: None,
             prediction_error: None,
+            cv_share: None,
+            guard: false,
             settings,
         },
         predictor,

@@ -283,6 +283,8 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
         predictor: None,
         safety_filter: None,
         prediction_error: None,
+        cv_share: None,
+        guard: false,
         settings: toml::Table::new(),
     });
     let mut loop_settings = strategy.loop_settings(&experiment_loop);

@@ -80,6 +80,19 @@ pub struct StrategySpec {
     /// hash it into their key; absent, keys are as before.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prediction_error: Option<PredictionError>,
+    /// The share of the scenario's vehicles (other than the lead, which the ego
+    /// always senses) that broadcast to the ego for this entry, 0..=1: round(share
+    /// N) of them, drawn by the run's seed (`ecoshift_prediction::eval::with_cv_share`,
+    /// the rule `prediction eval` uses). Absent: the scenario's own connected
+    /// vehicles, and keys are as before; set, runs hash it into their key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cv_share: Option<f64>,
+    /// Lays the guard over this entry's predictor: a lead at rest stays at rest
+    /// until it is seen moving, and accelerates no faster than it has been seen
+    /// to ([`ecoshift_prediction::guarded`]). Off by default; set, runs hash it
+    /// into their key.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub guard: bool,
     #[serde(default)]
     pub settings: toml::Table,
 }
@@ -137,6 +150,7 @@ impl Experiment {
         check_loop(&exp.loop_settings, path)?;
         check_distinct_presets(&exp, path)?;
         check_prediction_errors(&exp, path)?;
+        check_cv_shares(&exp, path)?;
         for s in &exp.strategies {
             s.kind
                 .build(&s.settings, &exp.loop_settings.grid())
@@ -210,14 +224,31 @@ fn check_distinct_presets(exp: &Experiment, path: &Path) -> Result<()> {
             if o.settings != s.settings
                 || runs_as(o) != runs_as(s)
                 || o.prediction_error != s.prediction_error
+                || o.cv_share != s.cv_share
+                || o.guard != s.guard
             {
                 bail!(
-                    "{}: strategies[{i}]: `{}` preset `{}` is already strategies[{j}] with other settings, predictor, prediction_error or safety_filter; give this entry its own `preset` name",
+                    "{}: strategies[{i}]: `{}` preset `{}` is already strategies[{j}] with other settings, predictor, prediction_error, cv_share, guard or safety_filter; give this entry its own `preset` name",
                     path.display(),
                     s.kind.name(),
                     s.preset
                 );
             }
+        }
+    }
+    Ok(())
+}
+
+/// Each `cv_share` once, at load: a share, 0 to 1.
+fn check_cv_shares(exp: &Experiment, path: &Path) -> Result<()> {
+    for (i, s) in exp.strategies.iter().enumerate() {
+        if let Some(c) = s.cv_share.filter(|c| !(0.0..=1.0).contains(c)) {
+            bail!(
+                "{}: strategies[{i}] (`{}` preset `{}`): field `cv_share`: expected a share from 0 to 1 (of the scenario's vehicles other than the lead), found {c}",
+                path.display(),
+                s.kind.name(),
+                s.preset
+            );
         }
     }
     Ok(())

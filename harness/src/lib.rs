@@ -16,6 +16,8 @@
 //! * [`instances`], [`gate`]: the recorded instance set and the performance gates.
 
 pub mod cli;
+#[cfg(test)]
+mod cv_share_tests;
 pub mod experiment;
 pub mod export;
 pub mod figure_inputs;

@@ -30,11 +30,21 @@ pub fn run(paths: &Paths, suite: &str, seed: u64) -> Result<EvalTable> {
     write_csv(&dir.join("counters.csv"), &mut c)?;
     let md = table.to_markdown();
     let rep = paths.reports("prediction").join(suite.replace('/', "+"));
-    std::fs::create_dir_all(&rep)?;
-    let fig = crate::report::prediction_figure(&table, &rep, suite)?;
+    // The figure's markdown link points into figures/, as in every report.
+    let figures = rep.join("figures");
+    std::fs::create_dir_all(&figures)?;
+    let fig = crate::report::prediction_figure(&table, &figures, suite)?;
+    let p = crate::provenance::Provenance::collect(paths);
+    let stamp = format!(
+        "Generated from commit `{}`{} on {} ({} cores) by `ecoshift prediction eval {suite} --seed {seed}`.",
+        p.commit,
+        if p.dirty { " (with uncommitted changes)" } else { "" },
+        p.machine,
+        p.cpus,
+    );
     crate::table::write_atomic(
         &rep.join("report.md"),
-        format!("# Prediction: `{suite}`\n\n{md}\n{fig}").as_bytes(),
+        format!("# Prediction: `{suite}`\n\n{stamp}\n\n{md}\n{fig}").as_bytes(),
     )?;
     Ok(table)
 }

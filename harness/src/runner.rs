@@ -16,6 +16,8 @@ use ecoshift_models::scenario::{manifest, Scenario};
 use ecoshift_models::strategy::Artifact;
 use ecoshift_models::vehicle_override::{load_with_overrides, FieldOverride};
 use ecoshift_models::Vehicle;
+use ecoshift_prediction::eval::with_cv_share;
+use ecoshift_prediction::{GuardConfig, Guarded};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -132,6 +134,15 @@ pub struct RunOutput {
     pub artifacts: Vec<Artifact>,
 }
 
+/// The scenario as this run's entry connects it: its own connected vehicles, or
+/// the entry's `cv_share` of them drawn by the run's seed.
+pub(crate) fn connected_as_specified(sc: Arc<Scenario>, spec: &RunSpec) -> Arc<Scenario> {
+    match spec.strategy.cv_share {
+        Some(share) => Arc::new(with_cv_share(&sc, share, spec.seed)),
+        None => sc,
+    }
+}
+
 pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> RunOutput {
     let t0 = std::time::Instant::now();
     let key = spec.key(paths);
@@ -156,7 +167,7 @@ pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> 
         metrics: RunMetrics::default(),
     };
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| -> Result<_> {
-        let sc = cache.scenario(&spec.scenario_path)?;
+        let sc = connected_as_specified(cache.scenario(&spec.scenario_path)?, spec);
         let veh = cache.vehicle(&paths.vehicle(spec.vehicle_file()), spec.overrides())?;
         let mut strategy = spec
             .strategy
@@ -167,6 +178,9 @@ pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> 
             .predictor
             .build_with(&sc, spec.strategy.prediction_error, spec.seed)
             .map_err(anyhow::Error::msg)?;
+        if spec.strategy.guard {
+            predictor = Box::new(Guarded::new(predictor, GuardConfig::default()));
+        }
         let oracle = strategy.needs_oracle() || predictor.is_oracle();
         let trace = run_closed_loop(
             &sc,

@@ -11,6 +11,9 @@
 //!   `oracle` (true future, for ablations only).
 //! * [`degraded`]: the oracle with a controlled, seeded error (noise, delay,
 //!   bias) at a level, for the value-of-prediction curve; labelled oracle.
+//! * [`guarded`]: the lead the ego can be sure of over any predictor (at rest
+//!   stays at rest until seen moving; no faster than it was seen to accelerate),
+//!   an experiment entry's `guard = true`.
 //! * [`eval`]: RMSE and sigma coverage of the predictors over scenario suites.
 
 pub mod baseline;
@@ -18,6 +21,7 @@ pub mod cf_rollout;
 pub mod config;
 pub mod degraded;
 pub mod eval;
+pub mod guarded;
 pub mod measure;
 pub mod pw;
 pub mod spat;
@@ -28,4 +32,5 @@ pub use baseline::{ConstantAcceleration, ConstantSpeed, Oracle};
 pub use cf_rollout::CfRollout;
 pub use config::PwConfig;
 pub use degraded::{Degraded, ErrorKind, PredictionError};
+pub use guarded::{GuardConfig, Guarded};
 pub use ukf_pw::UkfPw;

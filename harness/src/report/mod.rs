@@ -26,6 +26,7 @@ mod sweep_table;
 mod tables;
 #[cfg(test)]
 mod test_rows;
+mod unavoidable;
 mod violations;
 mod work;
 
@@ -300,6 +301,9 @@ pub fn write_report(paths: &Paths, exp: &str, allow_partial: bool) -> Result<Cov
     }
     if let Some(s) = safety::section(&data) {
         md.push_str(&s);
+    }
+    if let Some(u) = unavoidable::section(paths, &data)? {
+        md.push_str(&u);
     }
     md.push_str(&tables::energy(&data));
     if let Some(t) = paper_table::paper_vs_ecoshift(&data) {

@@ -37,7 +37,7 @@ impl RunSpec {
 
     /// Hash of everything that determines the result besides the key's names:
     /// strategy settings, loop settings, the vehicle file's bytes (and a sweep's
-    /// overrides, a degraded prediction's error).
+    /// overrides, a degraded prediction's error, a connected share, the guard).
     pub fn settings_hash(&self, paths: &Paths) -> String {
         let mut h = Sha256::new();
         h.update(serde_json::to_string(&self.strategy.settings).unwrap_or_default());
@@ -50,6 +50,13 @@ impl RunSpec {
         // Likewise only a degraded prediction hashes its error.
         if let Some(e) = &self.strategy.prediction_error {
             h.update(serde_json::to_string(e).unwrap_or_default());
+        }
+        // And only an entry that sets its connected share hashes it.
+        if let Some(c) = self.strategy.cv_share {
+            h.update(format!("cv_share={c}"));
+        }
+        if self.strategy.guard {
+            h.update("guard");
         }
         format!("{:x}", h.finalize())[..10].to_owned()
     }

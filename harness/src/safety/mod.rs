@@ -21,6 +21,7 @@
 
 mod kinematics;
 pub mod signal;
+pub mod unavoidable;
 
 pub use kinematics::{braking, min_gap_both_braking};
 

@@ -22,7 +22,7 @@ const NMPC: [RGBColor; 6] = [
     RGBColor(166, 54, 3),
     RGBColor(253, 190, 110),
     RGBColor(200, 150, 0),
-    RGBColor(230, 85, 13),
+    RGBColor(230, 60, 0),
     RGBColor(120, 80, 0),
 ];
 const RELAXED_NMPC: [RGBColor; 5] = [
@@ -92,6 +92,11 @@ fn known_shade(kind: StrategyKind, preset: &str) -> Option<usize> {
         (K::DpMpc, "constant-speed") => 5,
         (K::Nmpc, "constant-speed") => 2,
         (K::DpMpc | K::Nmpc, "cf-rollout") => 3,
+        // The connected-vehicle shares (cv-share.toml): beside their predictor's own.
+        (K::DpMpc | K::Nmpc, "ukf-pw-cv0") => 2,
+        (K::DpMpc | K::Nmpc, "ukf-pw-cv100") => 1,
+        (K::DpMpc | K::Nmpc, "cf-rollout-cv0") => 4,
+        (K::DpMpc | K::Nmpc, "cf-rollout-cv100") => 5,
         (K::DpMpc, "coarse") => 1,
         (K::DpMpc, "paper-fit") => 2,
         (K::DpMpc, "fine") => 3,
@@ -105,6 +110,8 @@ fn known_shade(kind: StrategyKind, preset: &str) -> Option<usize> {
         (K::Dp, "shift-penalty") => 1,
         // The stress suite's counterfactual without the safety filter.
         (_, "unfiltered") => 1,
+        // The prediction under the guard (lead-guard.toml).
+        (_, "guard") => 2,
         (K::External, "casadi-nmpc") => 1,
         (K::External, "hello-time-gap") => 2,
         _ => return None,
