@@ -32,14 +32,9 @@ fn each_share_is_its_own_run_and_an_unset_share_keeps_the_old_key() {
         .iter()
         .find(|s| s.strategy.cv_share.is_none())
         .unwrap();
-    use sha2::Digest;
-    let mut h = sha2::Sha256::new();
-    h.update(serde_json::to_string(&own.strategy.settings).unwrap());
-    h.update(serde_json::to_string(&own.loop_settings).unwrap());
-    h.update(std::fs::read(paths.vehicle(own.vehicle_file())).unwrap());
     assert_eq!(
         own.settings_hash(&paths),
-        format!("{:x}", h.finalize())[..10]
+        own.hash_before_optional_fields(&paths)
     );
 }
 

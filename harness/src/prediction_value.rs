@@ -207,14 +207,9 @@ mod tests {
             .iter()
             .find(|s| s.strategy.prediction_error.is_none())
             .unwrap();
-        let mut h = sha2::Sha256::new();
-        use sha2::Digest;
-        h.update(serde_json::to_string(&plain.strategy.settings).unwrap());
-        h.update(serde_json::to_string(&plain.loop_settings).unwrap());
-        h.update(std::fs::read(paths.vehicle(plain.vehicle_file())).unwrap());
         assert_eq!(
             plain.settings_hash(&paths),
-            format!("{:x}", h.finalize())[..10]
+            plain.hash_before_optional_fields(&paths)
         );
     }
 

@@ -60,6 +60,18 @@ impl RunSpec {
         }
         format!("{:x}", h.finalize())[..10].to_owned()
     }
+    /// The hash a plain run had before the optional fields (a variant's
+    /// overrides, `prediction_error`, `cv_share`, `guard`) existed: what an
+    /// entry that sets none of them must still hash (their tests compare).
+    #[cfg(test)]
+    pub(crate) fn hash_before_optional_fields(&self, paths: &Paths) -> String {
+        let mut h = Sha256::new();
+        h.update(serde_json::to_string(&self.strategy.settings).unwrap_or_default());
+        h.update(serde_json::to_string(&self.loop_settings).unwrap_or_default());
+        h.update(std::fs::read(paths.vehicle(self.vehicle_file())).unwrap_or_default());
+        format!("{:x}", h.finalize())[..10].to_owned()
+    }
+
     pub fn key(&self, paths: &Paths) -> String {
         format!(
             "{}__{}-{}__{}__{}__s{}__{}",
