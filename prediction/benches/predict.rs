@@ -1,7 +1,9 @@
-//! One `ukf-pw` prediction: filter update (time update over 1 s, grid move,
-//! measurement update) plus the 10 s propagation of the lead, on the 0.2 s grid.
-//! The filter is warmed up on a synthetic signalized platoon (all vehicles
-//! connected, the light red ahead) so the measured call is a typical one.
+//! One prediction of the lead over 10 s on the 0.2 s grid: `ukf-pw` (filter
+//! update: time update over 1 s, grid move, measurement update; then the
+//! propagation) and `cf-rollout` (parameter update, then the nine-member IDM
+//! ensemble over the observed chain). Each is warmed up on a synthetic
+//! signalized platoon (all vehicles connected, the light red ahead) so the
+//! measured call is a typical one.
 //!
 //! Two measurements of the same call: wall time (criterion's default) and the
 //! thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), because the build machine is
@@ -12,7 +14,7 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use ecoshift_models::prediction::{Observation, Predictor};
 use ecoshift_models::scenario::observe::observe;
 use ecoshift_prediction::eval::{ego_reference, with_cv_share, EvalSettings};
-use ecoshift_prediction::{PwConfig, UkfPw};
+use ecoshift_prediction::{CfRollout, PwConfig, UkfPw};
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -76,10 +78,9 @@ impl ValueFormatter for NsFormatter {
     }
 }
 
-fn warmed_up() -> (UkfPw, Observation) {
+fn warmed_up<P: Predictor>(mut p: P) -> (P, Observation) {
     let sc = with_cv_share(&common::Platoon::default().scenario(), 1.0, 1);
     let set = EvalSettings::default();
-    let mut p = UkfPw::new(PwConfig::default());
     let t_bench = 30.0;
     for k in 0..t_bench as usize {
         let t = k as f64;
@@ -92,26 +93,32 @@ fn warmed_up() -> (UkfPw, Observation) {
     (p, obs)
 }
 
-fn wall(c: &mut Criterion) {
-    let (p, obs) = warmed_up();
-    c.bench_function("ukf-pw predict (update + 10 s) wall", |b| {
+/// Each predictor's typical call, timed by `c`'s measurement (`what`: its name).
+fn predictors<M: Measurement>(c: &mut Criterion<M>, what: &str) {
+    let (ukf, obs) = warmed_up(UkfPw::new(PwConfig::default()));
+    c.bench_function(&format!("ukf-pw predict (update + 10 s) {what}"), |b| {
         b.iter_batched(
-            || p.clone(),
+            || ukf.clone(),
+            |mut q| q.predict(&obs, 10.0, 0.2),
+            BatchSize::SmallInput,
+        )
+    });
+    let (cf, obs) = warmed_up(CfRollout::default());
+    c.bench_function(&format!("cf-rollout predict (update + 10 s) {what}"), |b| {
+        b.iter_batched(
+            || cf.clone(),
             |mut q| q.predict(&obs, 10.0, 0.2),
             BatchSize::SmallInput,
         )
     });
 }
 
+fn wall(c: &mut Criterion) {
+    predictors(c, "wall");
+}
+
 fn cpu(c: &mut Criterion<CpuTime>) {
-    let (p, obs) = warmed_up();
-    c.bench_function("ukf-pw predict (update + 10 s) cpu", |b| {
-        b.iter_batched(
-            || p.clone(),
-            |mut q| q.predict(&obs, 10.0, 0.2),
-            BatchSize::SmallInput,
-        )
-    });
+    predictors(c, "cpu");
 }
 
 criterion_group! {
