@@ -94,7 +94,7 @@ fn warmed_up<P: Predictor>(mut p: P) -> (P, Observation) {
 }
 
 /// Each predictor's typical call, timed by `c`'s measurement (`what`: its name).
-fn predictors<M: Measurement>(c: &mut Criterion<M>, what: &str) {
+fn predictors<M: Measurement + 'static>(c: &mut Criterion<M>, what: &str) {
     let (ukf, obs) = warmed_up(UkfPw::new(PwConfig::default()));
     c.bench_function(&format!("ukf-pw predict (update + 10 s) {what}"), |b| {
         b.iter_batched(
