@@ -12,9 +12,17 @@
 //!   one observation interval, at least [`GuardConfig::min_interval_s`] long):
 //!   its position and speed at each step are capped by that kinematic bound.
 //!
-//! Only the caps bind: where the predictor foresees a slower lead (braking, a
-//! queue ahead) its prediction stands, and σ is the predictor's. Without a sensed
-//! lead the prediction is passed on unchanged. The guard reads nothing but the
+//! * **σ from its own error.** Each prediction is kept for the horizon; when the
+//!   lead is sensed, every kept prediction that reached this time is scored, and
+//!   the root mean square of its *over*-predictions of the lead's position (the
+//!   direction that closes the gap) at that lead time is kept per second of lead
+//!   time (over the last [`GuardConfig::error_window`] scores). σ at each step is
+//!   at least that error, interpolated over the lead time, so the MPCs' β·σ band
+//!   widens where this predictor has been too optimistic on this trip.
+//!
+//! The caps only lower a prediction: where the predictor foresees a slower lead
+//! (braking, a queue ahead) its prediction stands. Without a sensed lead the
+//! prediction is passed on unchanged. The guard reads nothing but the
 //! observations handed to it; an oracle stays labelled oracle.
 
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor};
@@ -28,6 +36,8 @@ pub struct GuardConfig {
     /// Observations closer than this are not differenced (a noisy speed over a
     /// short interval would read as a large acceleration).
     pub min_interval_s: f64,
+    /// Scores kept per second of lead time for σ (60: the last minute at a 1 s period).
+    pub error_window: usize,
 }
 
 impl Default for GuardConfig {
@@ -35,6 +45,7 @@ impl Default for GuardConfig {
         GuardConfig {
             rest_speed_m_s: 0.1,
             min_interval_s: 0.5,
+            error_window: 60,
         }
     }
 }
@@ -47,6 +58,10 @@ pub struct Guarded {
     last: Option<(f64, f64)>,
     /// The largest acceleration the lead has been seen to reach [m/s²].
     seen_accel_m_s2: f64,
+    /// The predictions still reaching into the future, as made (after the caps).
+    kept: std::collections::VecDeque<LeadPrediction>,
+    /// Squared over-predictions per whole second of lead time (index 0: 1 s).
+    over_sq: Vec<std::collections::VecDeque<f64>>,
 }
 
 impl Guarded {
@@ -56,7 +71,55 @@ impl Guarded {
             cfg,
             last: None,
             seen_accel_m_s2: 0.0,
+            kept: Default::default(),
+            over_sq: Vec::new(),
         }
+    }
+
+    /// Scores the kept predictions against the lead sensed at `t` (rear bumper
+    /// `pos`), drops those that end before `t`.
+    fn score(&mut self, t: f64, pos: f64) {
+        self.kept
+            .retain(|p| p.t0_s + (p.len() - 1) as f64 * p.dt_s >= t);
+        for p in &self.kept {
+            let lead_time = t - p.t0_s;
+            let whole = lead_time.round();
+            // Scored at whole seconds of lead time (the loop predicts every period).
+            if whole < 1.0 || (lead_time - whole).abs() > 0.5 * p.dt_s {
+                continue;
+            }
+            let (predicted, _, _) = p.at(t);
+            let i = whole as usize - 1;
+            if self.over_sq.len() <= i {
+                self.over_sq.resize_with(i + 1, Default::default);
+            }
+            let q = &mut self.over_sq[i];
+            if q.len() == self.cfg.error_window {
+                q.pop_front();
+            }
+            q.push_back((predicted - pos).max(0.0).powi(2));
+        }
+    }
+
+    /// The RMS over-prediction at `lead_time` s: linear between the whole seconds
+    /// scored (0 at lead time 0), the last one held beyond them.
+    fn own_error(&self, lead_time: f64) -> f64 {
+        let rms = |i: usize| {
+            let q = &self.over_sq[i];
+            if q.is_empty() {
+                0.0
+            } else {
+                (q.iter().sum::<f64>() / q.len() as f64).sqrt()
+            }
+        };
+        if self.over_sq.is_empty() || lead_time <= 0.0 {
+            return 0.0;
+        }
+        let x = lead_time.min(self.over_sq.len() as f64);
+        let hi = x.ceil() as usize;
+        let lo_val = if hi <= 1 { 0.0 } else { rms(hi - 2) };
+        let f = x - (hi as f64 - 1.0);
+        lo_val + f * (rms(hi - 1) - lo_val)
     }
 
     /// The acceleration the caps allow now, after absorbing the lead's speed at `t`.
@@ -83,6 +146,7 @@ impl Predictor for Guarded {
         let Some(lead) = obs.preceding else {
             return p;
         };
+        self.score(obs.time_s, lead.pos_m);
         let a = self.allowed_accel(obs.time_s, lead.speed_m_s);
         let v0 = lead.speed_m_s.max(0.0);
         for k in 0..p.len() {
@@ -92,8 +156,10 @@ impl Predictor for Guarded {
             }
             p.speed_m_s[k] = p.speed_m_s[k].min(v0 + a * tau);
             p.pos_m[k] = p.pos_m[k].min(lead.pos_m + v0 * tau + 0.5 * a * tau * tau);
+            p.sigma_pos_m[k] = p.sigma_pos_m[k].max(self.own_error(tau));
         }
         p.source = format!("{}+guard", p.source);
+        self.kept.push_back(p.clone());
         p
     }
 

@@ -123,3 +123,35 @@ fn an_oracle_under_the_guard_is_still_an_oracle() {
     let g = Guarded::new(Box::new(Oracle { lead }), GuardConfig::default());
     assert!(g.is_oracle());
 }
+
+#[test]
+fn sigma_grows_to_the_predictors_own_over_prediction_on_this_trip() {
+    // The lead brakes at 1 m/s^2 from 20 m/s; the predictor holds its speed, so
+    // it over-predicts the position by a tau^2 / 2 at lead time tau.
+    let lead = |t: f64| (50.0 + 20.0 * t - 0.5 * t * t, 20.0 - t);
+    let mut g = guarded(0.0);
+    for k in 0..5 {
+        g.predict(&obs(k as f64, Some(lead(k as f64))), 10.0, 0.2);
+    }
+    let p = g.predict(&obs(5.0, Some(lead(5.0))), 10.0, 0.2);
+    for (k, want) in [(10, 2.0), (15, 4.5)] {
+        assert!(
+            (p.sigma_pos_m[k] - want).abs() < 1e-6,
+            "{k}: {}",
+            p.sigma_pos_m[k]
+        );
+    }
+    // Never below the predictor's own σ (1 m), nor raised where it was right.
+    assert_eq!(p.sigma_pos_m[0], 1.0);
+    // A predictor that under-predicts (the lead faster than held) is not penalised.
+    let mut g = guarded(-1.0);
+    let fast = |t: f64| (50.0 + 10.0 * t, 10.0);
+    for k in 0..6 {
+        let p = g.predict(&obs(k as f64, Some(fast(k as f64))), 10.0, 0.2);
+        assert!(
+            p.sigma_pos_m.iter().all(|&s| s == 1.0),
+            "{:?}",
+            p.sigma_pos_m
+        );
+    }
+}
