@@ -11,8 +11,15 @@
 //! (`limits.accel_min_m_s2`, the paper's a_min), and full braking (friction brakes
 //! alone, what the safety filter counts on): a loss unavoidable at the first but
 //! not at the second is one only braking beyond the planners' limit could prevent.
+//!
+//! That bound is loose by design: an ego may always stop early and stand, so on a
+//! lead that never backs up it is the starting gap. The second, conditional bound
+//! ([`min_gap_from_spacing_limit`]) asks what the paper's spacing rule allows: an
+//! ego at d_min + h_min v at the worst moment, braking at once. Below d_min / 2,
+//! a loss is unavoidable for any controller that follows at the rule's limit.
 
 use super::braking;
+use ecoshift_models::grid::SpacingLimits;
 use ecoshift_models::scenario::Scenario;
 use ecoshift_models::Vehicle;
 
@@ -38,6 +45,50 @@ pub fn best_min_gap(sc: &Scenario, decel_m_s2: f64, dt_s: f64) -> (f64, f64) {
         })
 }
 
+/// The conditional bound: the ego at the spacing limit (d_min + h_min v behind
+/// the true lead, at its speed) at time t0 and braking at `decel_m_s2` at once;
+/// the smallest spacing that follows, at the worst t0 of the run (sampled every
+/// `dt_s`), and that t0 [s]. Below d_min / 2, a controller that lets itself reach
+/// the spacing limit at that moment cannot recover within this braking limit:
+/// only a larger spacing beforehand (or harder braking) avoids the loss. Each
+/// ego stops within v / decel, after which its spacing only grows (the lead never
+/// backs up), so each t0 is followed only until then.
+pub fn min_gap_from_spacing_limit(
+    sc: &Scenario,
+    spacing: SpacingLimits,
+    decel_m_s2: f64,
+    dt_s: f64,
+) -> (f64, f64) {
+    let t_start = sc.ego_start.time_s;
+    let t_end = t_start + sc.duration_s();
+    let samples = (sc.duration_s() / dt_s).ceil() as usize;
+    let mut worst = (f64::INFINITY, t_start);
+    for i in 0..=samples {
+        let t0 = (t_start + i as f64 * dt_s).min(t_end);
+        let (lead0, v) = sc.lead.at(t0);
+        let v = v.max(0.0);
+        let ego0 = lead0 - spacing.d_min_m - spacing.h_min_s * v;
+        let stop_s = v / decel_m_s2;
+        let mut k = 0usize;
+        loop {
+            let tau = k as f64 * dt_s;
+            let t = t0 + tau;
+            if t > t_end {
+                break;
+            }
+            let gap = sc.lead.at(t).0 - ego0 - braking(v, decel_m_s2, tau).0;
+            if gap < worst.0 {
+                worst = (gap, t0);
+            }
+            if tau > stop_s {
+                break;
+            }
+            k += 1;
+        }
+    }
+    worst
+}
+
 /// The bound at the planners' service limit and at full friction braking.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
@@ -45,9 +96,12 @@ pub struct Bounds {
     pub service_gap_m: f64,
     pub full_decel_m_s2: f64,
     pub full_gap_m: f64,
+    /// [`min_gap_from_spacing_limit`] at each limit, with its worst t0 [s].
+    pub service_from_limit: (f64, f64),
+    pub full_from_limit: (f64, f64),
 }
 
-pub fn bounds(sc: &Scenario, v: &Vehicle, dt_s: f64) -> Bounds {
+pub fn bounds(sc: &Scenario, v: &Vehicle, spacing: SpacingLimits, dt_s: f64) -> Bounds {
     let service = -v.config.limits.accel_min_m_s2;
     let full = v.config.brakes.friction_max_n / v.mass();
     Bounds {
@@ -55,6 +109,8 @@ pub fn bounds(sc: &Scenario, v: &Vehicle, dt_s: f64) -> Bounds {
         service_gap_m: best_min_gap(sc, service, dt_s).0,
         full_decel_m_s2: full,
         full_gap_m: best_min_gap(sc, full, dt_s).0,
+        service_from_limit: min_gap_from_spacing_limit(sc, spacing, service, dt_s),
+        full_from_limit: min_gap_from_spacing_limit(sc, spacing, full, dt_s),
     }
 }
 
@@ -97,6 +153,23 @@ mod tests {
         assert!((g - (105.0 - 35.0 - 400.0 / 6.0)).abs() < 0.05, "{g}");
         // Harder braking keeps more: a tighter bound never falls below a looser one.
         assert!(best_min_gap(&close, 9.0, 0.1).0 > g);
+    }
+
+    #[test]
+    fn from_the_spacing_limit_the_closed_form_of_two_braking_cars() {
+        // At t0 = 2 s both at 20 m/s, ego 5 + 1.5 * 20 = 35 m behind: the lead stops
+        // after 400 / 16 = 25 m, the ego after 400 / 6 = 66.7 m: 35 + 25 - 66.7 = -6.7 m.
+        // An earlier t0 only adds cruising both do alike, so t0 <= 2 s is the worst.
+        let sc = emergency(8.0);
+        let (g, t0) = min_gap_from_spacing_limit(&sc, SpacingLimits::PAPER, 3.0, 0.1);
+        assert!((g - (35.0 + 25.0 - 400.0 / 6.0)).abs() < 0.05, "{g}");
+        assert!(t0 <= 2.0 + 1e-9, "{t0}");
+        // Braking as hard as the lead, the spacing limit keeps its 35 m.
+        let (g, _) = min_gap_from_spacing_limit(&sc, SpacingLimits::PAPER, 8.0, 0.1);
+        assert!((g - 35.0).abs() < 0.05, "{g}");
+        // The conditional bound never exceeds the unconditional one.
+        let (loose, _) = best_min_gap(&sc, 3.0, 0.1);
+        assert!(min_gap_from_spacing_limit(&sc, SpacingLimits::PAPER, 3.0, 0.1).0 <= loose);
     }
 
     #[test]

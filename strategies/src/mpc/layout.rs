@@ -93,4 +93,7 @@ pub struct CycleData {
     pub p_batt_min_w: f64,
     pub p_batt_max_w: f64,
     pub breakpoints_m_s: Vec<f64>,
+    /// The braking-safe rows ([`super::braking`]); empty unless set.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub braking: Vec<super::braking::BrakingRow>,
 }

@@ -2,6 +2,8 @@
 //!
 //! * [`settings`]: weights, limits and named formulation options, validated.
 //! * [`reach`]: reachable speeds and the jerk link (source of every big-M).
+//! * [`braking`]: optional spacing rows that hold against the lead's braking from
+//!   its sensed state, whatever the prediction.
 //! * [`builder`]: plan input → sparse MIQP ([`crate::milp::Problem`]).
 //! * [`layout`]: where each quantity lives; gear-schedule restrictions.
 //! * [`solve`]: one cycle's solve by branch-and-bound, with warm starts.
@@ -12,6 +14,7 @@
 //!   with [`shift_memory`] (the gear commanded and the last change, across cycles).
 //! * [`testbed`]: a small synthetic closed loop for tests and benchmarks.
 
+pub mod braking;
 pub mod builder;
 pub mod layout;
 pub mod reach;

@@ -191,6 +191,12 @@ pub struct MpcSettings {
     /// Optional hard cap on the min-spacing slack [m] (None = paper, always
     /// feasible). With a cap, an unavoidable violation is reported `Infeasible`.
     pub slack_cap_m: Option<f64>,
+    /// The lead's assumed hardest braking [m/s²]: set, the plan's executed first
+    /// control period keeps the ego able to stop, at its own service limit, d_min
+    /// behind where the lead as sensed now would stop at this braking
+    /// ([`super::braking`]); None (default, the paper) = no such rows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead_brake_m_s2: Option<f64>,
     pub formulation: Formulation,
     /// Branch-and-bound settings (its time limit is replaced per cycle by the
     /// harness's `PlanInput::time_limit_s`).
@@ -243,6 +249,7 @@ impl Default for MpcSettings {
             h_min_s: spacing.h_min_s,
             n_breakpoints: 33,
             slack_cap_m: None,
+            lead_brake_m_s2: None,
             formulation: Formulation::default(),
             bnb: BnbSettings::default(),
             clarabel: ClarabelOptions::default(),
@@ -311,6 +318,9 @@ impl MpcSettings {
         if let Some(c) = self.slack_cap_m {
             nonneg("slack_cap_m", c)?;
         }
+        if let Some(b) = self.lead_brake_m_s2 {
+            pos("lead_brake_m_s2", b)?;
+        }
         nonneg("bnb.rel_gap", self.bnb.rel_gap)?;
         self.gear_change.validate()
     }
@@ -336,7 +346,8 @@ macro_rules! setters {
 }
 setters!(horizon_s: f64, dt_s: f64, w0: f64, w1: f64, w2: f64, w_max: f64, w_min: f64,
     w_terminal_speed: f64, beta: f64, d_min_m: f64, d_max_m: f64, d_max_headway_s: f64,
-    h_min_s: f64, n_breakpoints: usize, slack_cap_m: Option<f64>, formulation: Formulation,
+    h_min_s: f64, n_breakpoints: usize, slack_cap_m: Option<f64>, lead_brake_m_s2: Option<f64>,
+    formulation: Formulation,
     bnb: BnbSettings, clarabel: ClarabelOptions, relaxation_backend: QpBackendKind,
     qp: QpOptions, warm_start: bool, fixed_gear_starts: bool, fixed_gear_starts_when_warm: bool,
     shift_s: f64, gear_change: ShiftSettings, seeds: SeedSettings);

@@ -19,7 +19,8 @@
 //!   is below v_lscp (decided in [`Nlp::update`] during the first
 //!   `cutoff_freeze_iter` iterations, then frozen so the merit function is fixed).
 //!
-//! Spacing rows with βσ and slacks, bounds and cost are those of the MIQP builder.
+//! Spacing rows with βσ and slacks (and the optional braking-safe rows,
+//! [`crate::mpc::braking`]), bounds and cost are those of the MIQP builder.
 
 use super::sqp::Nlp;
 use crate::mpc::layout::KW;
@@ -192,6 +193,15 @@ impl NmpcNlp {
             row(&mut p, (3, k), c, lp + bs - dmax, INF);
             let c = vec![(p.d(k), 1.0), (p.v(k), s.h_min_s), (p.smin(k), -1.0)];
             row(&mut p, (4, k), c, -INF, lp - bs - s.d_min_m);
+        }
+        for b in &data.braking {
+            let c = vec![
+                (p.d(b.k), 1.0),
+                (p.v(b.k), b.v_coef),
+                (p.a(b.k - 1), b.a_coef),
+                (p.smin(b.k), -1.0),
+            ];
+            row(&mut p, (5, b.k), c, -INF, b.hi);
         }
         // Nonlinear rows: bounds (the cutoff row's lower bound is set by `update`).
         let split = s.formulation.eta == EtaPlacement::Split;
@@ -372,13 +382,23 @@ impl NmpcNlp {
             let pb = self.battery_power_w(&x, k) / KW;
             x[self.pb(k)] = pb.clamp(self.lb[self.pb(k)], self.ub[self.pb(k)]);
         }
-        // Slacks from the spacing rows (the last 2N linear rows).
-        let base = self.lin.len() - 2 * n;
-        for k in 1..=n {
-            let (i_max, i_min) = (base + 2 * (k - 1), base + 2 * (k - 1) + 1);
-            x[self.smax(k)] = (self.lo[i_max] - x[self.d(k)]).max(0.0);
-            let act = x[self.d(k)] + self.lin[i_min][1].1 * x[self.v(k)];
-            x[self.smin(k)] = (act - self.hi[i_min]).max(0.0).min(self.ub[self.smin(k)]);
+        // Slacks from the spacing rows (families 3 and 4) and the braking-safe
+        // rows (5), which share s_min.
+        for (i, &(fam, k)) in self.row_key.iter().enumerate().take(self.lin.len()) {
+            match fam {
+                3 => x[self.smax(k)] = (self.lo[i] - x[self.d(k)]).max(0.0),
+                4 | 5 => {
+                    // d, v (and a) terms: every coefficient but the slack's.
+                    let act: f64 = self.lin[i]
+                        .iter()
+                        .filter(|&&(j, _)| j != self.smin(k))
+                        .map(|&(j, c)| c * x[j])
+                        .sum();
+                    let need = (act - self.hi[i]).max(0.0).min(self.ub[self.smin(k)]);
+                    x[self.smin(k)] = x[self.smin(k)].max(need);
+                }
+                _ => {}
+            }
         }
         x
     }

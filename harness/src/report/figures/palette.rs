@@ -115,6 +115,8 @@ fn known_shade(kind: StrategyKind, preset: &str) -> Option<usize> {
         (_, "unfiltered") => 1,
         // The prediction under the guard (lead-guard.toml).
         (_, "guard") => 2,
+        // The braking-safe spacing rows (lead-guard.toml).
+        (_, "brake-safe") => 3,
         (K::External, "casadi-nmpc") => 1,
         (K::External, "hello-time-gap") => 2,
         _ => return None,

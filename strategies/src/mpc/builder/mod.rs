@@ -17,7 +17,8 @@
 //!   p11 P_m, and P_b from P_drv ([`battery`], see
 //!   [`super::settings::EtaPlacement`]) within the battery's power limits at the
 //!   cycle's SOC (V_oc, R frozen per cycle);
-//! * spacing rows with βσ and slacks for k = 1..=N and the cost ([`spacing`]).
+//! * spacing rows with βσ and slacks for k = 1..=N and the cost ([`spacing`]),
+//!   with the optional braking-safe rows ([`super::braking`]).
 //!
 //! Every formulation module writes its rows through [`Ctx`] from one [`Step`]
 //! (the step's variables and the bounds derived from its reachable speeds), so
@@ -37,6 +38,7 @@ mod sos2;
 mod spacing;
 mod step;
 
+use super::braking;
 use super::layout::{CycleData, Layout};
 use super::reach::{reach, Limits, Reach};
 use super::settings::{GearForm, MpcSettings};
@@ -156,6 +158,23 @@ pub fn build(input: &PlanInput<'_>, s: &MpcSettings) -> Result<MpcProblem, Build
         lsig.push(sg.max(0.0));
     }
     let d_z = lp[n] - 2.0 * s.h_min_s * ls[n];
+    let braking = match s.lead_brake_m_s2 {
+        Some(b_l) => braking::rows(&braking::BrakingInput {
+            lead_brake_m_s2: b_l,
+            ego_brake_m_s2: -lim.a_min,
+            accel_m_s2: (lim.a_min, lim.a_max),
+            jerk_m_s3: (lim.j_min, lim.j_max),
+            a_prev_m_s2: r.a_prev,
+            dt_s: dt,
+            d_min_m: s.d_min_m,
+            period_steps: (s.shift_s / dt).round() as usize,
+            lead_pos_m: lp[0],
+            lead_speed_m_s: ls[0],
+            v_lb: &r.v_lb,
+            v_ub: &r.v_ub,
+        }),
+        None => vec![],
+    };
 
     let mut cx = Ctx {
         p: Problem::new(&format!("ecoshift-mpc t={:.1}", ego.time_s)),
@@ -227,7 +246,7 @@ pub fn build(input: &PlanInput<'_>, s: &MpcSettings) -> Result<MpcProblem, Build
         step_rows(&mut cx, &mut lay, veh, s, k, &r, &bp, dv, &ratios, c);
     }
 
-    spacing::rows(&mut cx, &mut lay, s, &lp, &ls, &lsig, d_z);
+    spacing::rows(&mut cx, &mut lay, s, &lp, &ls, &lsig, d_z, &braking);
     cx.p.clean_tiny(1e-12, 1e-12);
     cx.p.validate().map_err(BuildError::BadInput)?;
     Ok(MpcProblem {
@@ -250,6 +269,7 @@ pub fn build(input: &PlanInput<'_>, s: &MpcSettings) -> Result<MpcProblem, Build
             p_batt_min_w: p_min,
             p_batt_max_w: p_max,
             breakpoints_m_s: bp,
+            braking,
         },
     })
 }

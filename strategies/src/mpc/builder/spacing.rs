@@ -3,14 +3,17 @@
 //! with + s_min on the upper row so it softens that row, and priced
 //! quadratically, so the problem is always feasible unless `slack_cap_m` caps
 //! s_min. The cost is w0 (d_N − d_z)² + Σ (w1 P_b + w2 a²) dt, plus the optional
-//! terminal speed term.
+//! terminal speed term. The braking-safe rows ([`crate::mpc::braking`]), when
+//! set, share the step's s_min.
 
 use super::{Ctx, INF, KW};
+use crate::mpc::braking::BrakingRow;
 use crate::mpc::layout::Layout;
 use crate::mpc::settings::MpcSettings;
 
 /// `lp`, `ls`, `lsig`: the lead's relative position, speed and σ on the grid
 /// k = 0..=N; `d_z` the terminal target.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn rows(
     cx: &mut Ctx,
     lay: &mut Layout,
@@ -19,6 +22,7 @@ pub(super) fn rows(
     ls: &[f64],
     lsig: &[f64],
     d_z: f64,
+    braking: &[BrakingRow],
 ) {
     let (n, dt) = (lay.n, s.dt_s);
     for k in 1..=n {
@@ -42,6 +46,19 @@ pub(super) fn rows(
         );
         cx.p.add_quad(smax, smax, s.w_max);
         cx.p.add_quad(smin, smin, s.w_min);
+    }
+    for b in braking {
+        cx.p.add_row(
+            format!("brake_safe_{}", b.k),
+            vec![
+                (lay.d[b.k], 1.0),
+                (lay.v[b.k], b.v_coef),
+                (lay.a[b.k - 1], b.a_coef),
+                (lay.smin[b.k - 1], -1.0),
+            ],
+            -INF,
+            b.hi,
+        );
     }
     let dn = lay.d[n];
     cx.p.add_quad(dn, dn, s.w0);
@@ -89,7 +106,7 @@ mod tests {
             .collect();
         let s = MpcSettings::default();
         let (lp, ls, lsig) = ([30.0, 32.0, 34.0], [10.0; 3], [0.0, 1.0, 2.0]);
-        rows(&mut cx, &mut lay, &s, &lp, &ls, &lsig, 4.0);
+        rows(&mut cx, &mut lay, &s, &lp, &ls, &lsig, 4.0, &[]);
         assert_eq!((lay.smax.len(), lay.smin.len(), cx.p.rows.len()), (2, 2, 4));
         // d_2 + 1.5 v_2 − s_min ≤ 34 − 2 − 5.
         let r = row(&cx.p, "gap_min_2");
