@@ -164,9 +164,11 @@ mod tests {
         let (g, t0) = min_gap_from_spacing_limit(&sc, SpacingLimits::PAPER, 3.0, 0.1);
         assert!((g - (35.0 + 25.0 - 400.0 / 6.0)).abs() < 0.05, "{g}");
         assert!(t0 <= 2.0 + 1e-9, "{t0}");
-        // Braking as hard as the lead, the spacing limit keeps its 35 m.
-        let (g, _) = min_gap_from_spacing_limit(&sc, SpacingLimits::PAPER, 8.0, 0.1);
-        assert!((g - 35.0).abs() < 0.05, "{g}");
+        // Braking as hard as the lead, an ego at the limit keeps its spacing, which
+        // is smallest (d_min) when the limit is reached as the lead comes to rest.
+        let (g, t0) = min_gap_from_spacing_limit(&sc, SpacingLimits::PAPER, 8.0, 0.1);
+        assert!((g - 5.0).abs() < 0.05 && g >= 5.0 - 1e-9, "{g}");
+        assert!(t0 > 4.0 && t0 <= 4.6, "{t0}");
         // The conditional bound never exceeds the unconditional one.
         let (loose, _) = best_min_gap(&sc, 3.0, 0.1);
         assert!(min_gap_from_spacing_limit(&sc, SpacingLimits::PAPER, 3.0, 0.1).0 <= loose);

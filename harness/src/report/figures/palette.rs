@@ -40,10 +40,11 @@ const MIQP: [RGBColor; 6] = [
     RGBColor(150, 80, 60),
     RGBColor(110, 40, 100),
 ];
-const ENUM: [RGBColor; 3] = [
+const ENUM: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
     RGBColor(75, 30, 120),
     RGBColor(200, 170, 230),
+    RGBColor(180, 60, 230),
 ];
 const DP: [RGBColor; 3] = [
     RGBColor(0, 0, 0),
