@@ -18,9 +18,11 @@
 //! step's reachable box (speeds [v_lo, v_hi], accelerations [a_lo, a_hi] from the
 //! jerk link): v₁ ≤ v, v² by its secant, v·a by the McCormick over-estimator
 //! v_hi a + a_lo v − v_hi a_lo, and the cubic in a by its larger end value (at
-//! least 0). Every
-//! bound lies above the term it replaces, so a plan meeting the row meets the
-//! condition (the tests check it against a simulated stop over the box). When the
+//! least 0). Every bound lies above the term it replaces, so a plan meeting the
+//! row meets the condition (the tests check it against a simulated stop over the
+//! box). The first bound is the loosest: exactly, D = v² / 2b_e + v (a + b_e)² /
+//! (2 j b_e) + q(a), and v₁ ≤ v overstates it by v (b_e² − a²) / (2 j b_e), 9.5 m
+//! at 19 m/s and a = 0 (reports/lead-guard/FINDINGS.md: what that costs). When the
 //! lead brakes no harder than b_l, a plan meeting it at its period's end can
 //! always be followed by a braking plan that keeps d_min. The rows share the
 //! step's min-spacing slack, so a gap already too short (a cut-in) is recovered by
