@@ -22,7 +22,9 @@
 //! row meets the condition (the tests check it against a simulated stop over the
 //! box). The first bound is the loosest: exactly, D = v² / 2b_e + v (a + b_e)² /
 //! (2 j b_e) + q(a), and v₁ ≤ v overstates it by v (b_e² − a²) / (2 j b_e), 9.5 m
-//! at 19 m/s and a = 0 (reports/lead-guard/FINDINGS.md: what that costs). When the
+//! at 19 m/s and a = 0. Tightened (commit ca92b2c: w by its secant over a's own
+//! range), the MPCs came closer, braked later and used *more* energy
+//! (reports/lead-guard/FINDINGS.md), so the looser rows stay. When the
 //! lead brakes no harder than b_l, a plan meeting it at its period's end can
 //! always be followed by a braking plan that keeps d_min. The rows share the
 //! step's min-spacing slack, so a gap already too short (a cut-in) is recovered by
