@@ -277,18 +277,7 @@ fn in_a_bench_a_crashing_controller_is_a_failed_row_and_the_other_runs_go_on() {
     exp.suites = vec!["paper-sumo/run-01".into()];
     exp.vehicles = vec!["single-speed".into()];
     exp.loop_settings.max_cycles = Some(CYCLES);
-    let spec = |preset: &str, settings: toml::Table| StrategySpec {
-        kind: StrategyKind::External,
-        preset: preset.into(),
-        vehicles: None,
-        suites: None,
-        predictor: None,
-        safety_filter: None,
-        prediction_error: None,
-        cv_share: None,
-        guard: false,
-        settings,
-    };
+    let spec = |preset: &str, settings| StrategySpec::new(StrategyKind::External, preset, settings);
     exp.strategies.retain(|s| s.kind == StrategyKind::Follower);
     exp.strategies.push(spec("gap", controller("gap")));
     exp.strategies.push(spec("crash", controller("crash")));

@@ -46,7 +46,7 @@ fn a_longer_strategy_horizon_than_the_prediction_is_rejected_at_load() {
     for needle in [
         "grid-long.toml",
         "strategy `miqp` preset `long`",
-        "`mpc.horizon_s` = 10",
+        "`horizon_s` = 10",
         "`loop.horizon_s` = 8",
     ] {
         assert!(e.contains(needle), "`{needle}` missing from: {e}");
@@ -103,22 +103,38 @@ fn strategies_default_to_the_loop_grid_and_keep_explicit_shorter_coarser_ones() 
     };
     let g = ls.grid();
     let s = miqp_settings(&toml::Table::new(), &g).unwrap();
+    let on = s.grid();
     assert_eq!(
-        (s.horizon_s, s.dt_s, s.d_min_m, s.h_min_s),
+        (
+            on.plan.horizon_s,
+            on.plan.dt_s,
+            on.spacing.d_min_m,
+            on.spacing.h_min_s
+        ),
         (8.0, 0.5, 6.0, 1.5)
     );
-    assert_eq!(s.steps(), 16);
+    assert_eq!(on.steps(), 16);
+    // The settings themselves hold no copy of the loop's numbers.
+    assert_eq!((s.horizon_s, s.dt_s, s.d_min_m), (None, None, None));
     let t: toml::Table = "horizon_s = 4.0\ndt_s = 1.0\nd_min_m = 7.0"
         .parse()
         .unwrap();
     let s = miqp_settings(&t, &g).unwrap();
-    assert_eq!((s.horizon_s, s.dt_s, s.d_min_m), (4.0, 1.0, 7.0));
+    let on = s.grid();
+    assert_eq!(
+        (on.plan.horizon_s, on.plan.dt_s, on.spacing.d_min_m),
+        (4.0, 1.0, 7.0)
+    );
     let d = dp_mpc_settings(&toml::Table::new(), &g).unwrap();
-    assert_eq!((d.horizon_s, d.plan_dt_s, d.d_min_m), (8.0, 0.5, 6.0));
-    // A shift_s other than the control period is the old second copy of it.
+    let on = d.grid();
+    assert_eq!(
+        (on.plan.horizon_s, on.plan.dt_s, on.spacing.d_min_m),
+        (8.0, 0.5, 6.0)
+    );
+    // The MPCs' plan period is the loop's control period: no setting copies it.
     let t: toml::Table = "shift_s = 0.5".parse().unwrap();
     let e = miqp_settings(&t, &g).unwrap_err();
-    assert!(e.contains("`loop.control_period_s` = 1"), "{e}");
+    assert!(e.contains("unknown field `shift_s`"), "{e}");
     // `external` has no default: its settings must name a command.
     let built_in = || {
         StrategyKind::all()

@@ -16,6 +16,7 @@ use ecoshift_models::scenario::manifest::load_scenario;
 use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::nmpc::{Nmpc, RelaxedNmpc, RelaxedNmpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::{Path, PathBuf};
 
 /// Watches the harness loop and keeps every `plan` input its strategy was given.
@@ -49,7 +50,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let veh = Vehicle::load(&root.join(format!("vehicles/{veh_name}.toml")))?;
     let mut inner: Box<dyn Strategy> = match strategy.as_str() {
         "nmpc" => Box::new(Nmpc::default()),
-        "relaxed-nmpc" => Box::new(RelaxedNmpc::new(RelaxedNmpcSettings::default())),
+        "relaxed-nmpc" => Box::new(RelaxedNmpc::new(
+            RelaxedNmpcSettings::default().on_paper_loop().unwrap(),
+        )),
         s => return Err(format!("strategy {s}: expected nmpc or relaxed-nmpc").into()),
     };
     let mut rec = Recorder {

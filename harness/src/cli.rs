@@ -245,16 +245,21 @@ pub fn vehicle_path(paths: &Paths, name: &str) -> Result<std::path::PathBuf> {
     )
 }
 
-pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
-    vehicle_path(paths, &a.vehicle)?;
-    let found = manifest::resolve(&paths.scenarios(), &a.scenario)?;
+/// The one scenario `name` names (`suite/run`), as `[(id, manifest)]`.
+fn one_scenario(paths: &Paths, name: &str) -> Result<Vec<(String, std::path::PathBuf)>> {
+    let found = manifest::resolve(&paths.scenarios(), name)?;
     if found.len() != 1 {
         bail!(
-            "`{}` names {} scenarios; give one `suite/run`",
-            a.scenario,
+            "`{name}` names {} scenarios; give one `suite/run`",
             found.len()
         );
     }
+    Ok(found)
+}
+
+pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
+    vehicle_path(paths, &a.vehicle)?;
+    let found = one_scenario(paths, &a.scenario)?;
     let exp = match &a.experiment {
         // A name (experiments/<name>.toml), or a path to an experiment file.
         Some(name) if name.ends_with(".toml") => Some(Experiment::load(name.as_ref())?),
@@ -275,17 +280,8 @@ pub fn run(paths: &Paths, a: RunArgs) -> Result<()> {
             a.strategy.name()
         );
     }
-    let mut strategy = entry.unwrap_or_else(|| crate::experiment::StrategySpec {
-        kind: a.strategy,
-        preset: "cli".into(),
-        vehicles: None,
-        suites: None,
-        predictor: None,
-        safety_filter: None,
-        prediction_error: None,
-        cv_share: None,
-        guard: false,
-        settings: toml::Table::new(),
+    let mut strategy = entry.unwrap_or_else(|| {
+        crate::experiment::StrategySpec::new(a.strategy, "cli", toml::Table::new())
     });
     let mut loop_settings = strategy.loop_settings(&experiment_loop);
     if let Some(n) = a.max_cycles {
@@ -630,14 +626,7 @@ pub enum ExportFormat {
 }
 
 pub fn export(paths: &Paths, a: ExportArgs) -> Result<()> {
-    let found = manifest::resolve(&paths.scenarios(), &a.scenario)?;
-    if found.len() != 1 {
-        bail!(
-            "`{}` names {} scenarios; give one `suite/run`",
-            a.scenario,
-            found.len()
-        );
-    }
+    let found = one_scenario(paths, &a.scenario)?;
     let sc = manifest::load_scenario(&found[0].1)?;
     let veh = Vehicle::load(&vehicle_path(paths, &a.vehicle)?)?;
     // capture_instance runs the default loop.

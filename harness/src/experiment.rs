@@ -98,6 +98,24 @@ pub struct StrategySpec {
 }
 
 impl StrategySpec {
+    /// An entry that restricts nothing and changes nothing but `settings`.
+    pub fn new(kind: StrategyKind, preset: &str, settings: toml::Table) -> Self {
+        StrategySpec {
+            kind,
+            preset: preset.into(),
+            vehicles: None,
+            suites: None,
+            predictor: None,
+            safety_filter: None,
+            prediction_error: None,
+            cv_share: None,
+            guard: false,
+            settings,
+        }
+    }
+}
+
+impl StrategySpec {
     /// The loop this entry runs in: the experiment's, with the entry's overrides.
     pub fn loop_settings(&self, experiment_loop: &LoopSettings) -> LoopSettings {
         LoopSettings {

@@ -10,6 +10,7 @@ use ecoshift_models::Vehicle;
 use ecoshift_strategies::export::{our_result, Instance, FORMAT_VERSION};
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::MpcSettings;
+use ecoshift_strategies::settings::Resolved;
 use std::collections::BTreeMap;
 
 /// Runs `miqp` in closed loop up to `cycle` (0-based) and returns that cycle's instance.
@@ -20,7 +21,7 @@ use std::collections::BTreeMap;
 pub fn capture_instance(
     sc: &Scenario,
     vehicle: &Vehicle,
-    settings: MpcSettings,
+    settings: Resolved<MpcSettings>,
     predictor: PredictorKind,
     cycle: usize,
 ) -> Result<Instance> {

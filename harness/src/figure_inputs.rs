@@ -41,23 +41,23 @@ pub struct FigureInputs {
 pub struct VehicleFigure {
     pub gears: usize,
     /// Efficiency over motoring and generating torques; `None` outside the envelope.
-    pub efficiency: Grid,
+    pub efficiency: CellGrid,
     pub envelope: Envelope,
     /// Fitted minus map electrical power [W], motoring only.
-    pub fit_residual: Grid,
+    pub fit_residual: CellGrid,
 }
 
 /// Cell-centred values on a regular grid: `values[i][j]` covers speeds
 /// `[i, i+1] * speed_max / n_speed` and torques `torque_lo + [j, j+1] * step`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Grid {
+pub struct CellGrid {
     pub speed_max_rad_s: f64,
     pub torque_lo_nm: f64,
     pub torque_hi_nm: f64,
     pub values: Vec<Vec<Option<f64>>>,
 }
 
-impl Grid {
+impl CellGrid {
     fn build(
         w_max: f64,
         t_lo: f64,
@@ -76,7 +76,7 @@ impl Grid {
                     .collect()
             })
             .collect();
-        Grid {
+        CellGrid {
             speed_max_rad_s: w_max,
             torque_lo_nm: t_lo,
             torque_hi_nm: t_hi,
@@ -127,7 +127,7 @@ fn vehicle_figure(v: &Vehicle) -> VehicleFigure {
     let env = &v.envelope;
     let (w_max, t_pk) = (env.max_speed_rad_s, env.peak_torque());
     let inside = |w: f64, t: f64| t <= env.t_max(w) && t >= env.t_min(w);
-    let efficiency = Grid::build(w_max, -t_pk, t_pk, (120, 80), |w, t| {
+    let efficiency = CellGrid::build(w_max, -t_pk, t_pk, (120, 80), |w, t| {
         inside(w, t)
             .then(|| v.motor.efficiency(w, t))
             .flatten()
@@ -135,7 +135,7 @@ fn vehicle_figure(v: &Vehicle) -> VehicleFigure {
     });
     let f = v.power_fit;
     let fit_w = f.max_speed_rad_s;
-    let fit_residual = Grid::build(fit_w, 0.0, t_pk, (80, 60), |w, t| {
+    let fit_residual = CellGrid::build(fit_w, 0.0, t_pk, (80, 60), |w, t| {
         (t <= env.t_max(w)).then(|| round(f.eval(w, t) - v.motor.electrical_power_w(w, t), 1))
     });
     // Sampled, not the table's breakpoints: a figure cut at any speed then still

@@ -22,10 +22,10 @@ use ecoshift_strategies::dp_mpc::{DpMpc, DpMpcSettings};
 use ecoshift_strategies::enumerate::{Enum, EnumSettings};
 use ecoshift_strategies::external::{External, ExternalSettings};
 use ecoshift_strategies::follower::{scheduled_gear, Follower, FollowerSettings};
-use ecoshift_strategies::loop_grid::OnLoopGrid;
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::MpcSettings;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
+use ecoshift_strategies::settings::{resolve, Resolved, StrategySettings};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
@@ -113,8 +113,8 @@ impl StrategyKind {
 
     /// Builds the strategy on the loop's grid: `settings` is the experiment's TOML
     /// table for it (empty = defaults, which take the grid and spacing from
-    /// `grid`); every value is validated here, so a bad one is an error when the
-    /// experiment loads, naming the field.
+    /// `grid`); every value is checked here, once ([`resolve`]), so a bad one is
+    /// an error when the experiment loads, naming the field.
     pub fn build(
         self,
         settings: &toml::Table,
@@ -123,29 +123,31 @@ impl StrategyKind {
         let name = self.name();
         let err = |e: String| format!("{name} settings: {e}");
         Ok(match self {
-            StrategyKind::Follower => {
-                let s: FollowerSettings =
-                    on_grid(FollowerSettings::default(), settings, grid, name)?;
-                s.validate().map_err(err)?;
-                Box::new(Follower::new(s))
-            }
+            StrategyKind::Follower => Box::new(Follower::new(on_grid(
+                FollowerSettings::default(),
+                settings,
+                grid,
+                name,
+            )?)),
             StrategyKind::Miqp => Box::new(Miqp::new(miqp_settings(settings, grid)?)),
-            StrategyKind::Enum => {
-                let s: EnumSettings = on_grid(EnumSettings::default(), settings, grid, name)?;
-                s.validate().map_err(err)?;
-                Box::new(Enum::new(s))
-            }
-            StrategyKind::Nmpc => {
-                let s: NmpcSettings = on_grid(NmpcSettings::default(), settings, grid, name)?;
-                s.validate().map_err(err)?;
-                Box::new(Nmpc::new(s))
-            }
-            StrategyKind::RelaxedNmpc => {
-                let s: RelaxedNmpcSettings =
-                    on_grid(RelaxedNmpcSettings::default(), settings, grid, name)?;
-                s.validate().map_err(err)?;
-                Box::new(RelaxedNmpc::new(s))
-            }
+            StrategyKind::Enum => Box::new(Enum::new(on_grid(
+                EnumSettings::default(),
+                settings,
+                grid,
+                name,
+            )?)),
+            StrategyKind::Nmpc => Box::new(Nmpc::new(on_grid(
+                NmpcSettings::default(),
+                settings,
+                grid,
+                name,
+            )?)),
+            StrategyKind::RelaxedNmpc => Box::new(RelaxedNmpc::new(on_grid(
+                RelaxedNmpcSettings::default(),
+                settings,
+                grid,
+                name,
+            )?)),
             StrategyKind::Dp => {
                 // `base = "coarse" | "fine"` picks the grid preset the other keys override.
                 let mut table = settings.clone();
@@ -154,8 +156,7 @@ impl StrategyKind {
                     Some("fine") => DpSettings::fine(),
                     Some(other) => return Err(format!("dp settings: field `base`: expected \"coarse\" or \"fine\", found \"{other}\"")),
                 };
-                let s: DpSettings = on_grid(base, &table, grid, name)?;
-                Box::new(Dp::new(s).map_err(|e| err(e.to_string()))?)
+                Box::new(Dp::new(on_grid(base, &table, grid, name)?))
             }
             StrategyKind::DpMpc => Box::new(
                 DpMpc::new(dp_mpc_settings(settings, grid)?).map_err(|e| err(e.to_string()))?,
@@ -188,8 +189,12 @@ pub fn read_settings_file(
 }
 
 /// `dp-mpc` settings from an experiment table: `base` names a preset
-/// (`default`, `coarse`, `fine`, `paper-fit`) the other keys override; validated.
-pub fn dp_mpc_settings(table: &toml::Table, grid: &LoopGrid) -> Result<DpMpcSettings, String> {
+/// (`default`, `coarse`, `fine`, `paper-fit`) the other keys override; resolved
+/// on the loop.
+pub fn dp_mpc_settings(
+    table: &toml::Table,
+    grid: &LoopGrid,
+) -> Result<Resolved<DpMpcSettings>, String> {
     let mut table = table.clone();
     let base = match table.remove("base") {
         None => DpMpcSettings::default(),
@@ -205,32 +210,28 @@ pub fn dp_mpc_settings(table: &toml::Table, grid: &LoopGrid) -> Result<DpMpcSett
             ))
         }
     };
-    let s: DpMpcSettings = on_grid(base, &table, grid, "dp-mpc")?;
-    s.validate().map_err(|e| format!("dp-mpc settings: {e}"))?;
-    Ok(s)
+    on_grid(base, &table, grid, "dp-mpc")
 }
 
-/// `miqp` settings from an experiment table, on the loop's grid, validated.
-pub fn miqp_settings(table: &toml::Table, grid: &LoopGrid) -> Result<MpcSettings, String> {
-    let s: MpcSettings = on_grid(MpcSettings::default(), table, grid, "miqp")?;
-    s.validate().map_err(|e| format!("miqp settings: {e}"))?;
-    Ok(s)
+/// `miqp` settings from an experiment table, resolved on the loop.
+pub fn miqp_settings(
+    table: &toml::Table,
+    grid: &LoopGrid,
+) -> Result<Resolved<MpcSettings>, String> {
+    on_grid(MpcSettings::default(), table, grid, "miqp")
 }
 
-/// The defaults on the loop's grid, the experiment's table merged over them, and
-/// the result checked against the grid (an explicit grid may only be shorter,
-/// coarser or more cautious: [`OnLoopGrid`]).
-fn on_grid<T: Serialize + DeserializeOwned + OnLoopGrid>(
-    mut defaults: T,
+/// The defaults with the experiment's table merged over them, resolved on the
+/// loop's grid: the one place settings meet the loop (an explicit grid may only
+/// be shorter, coarser or more cautious; [`ecoshift_strategies::settings`]).
+fn on_grid<T: Serialize + DeserializeOwned + StrategySettings>(
+    defaults: T,
     overrides: &toml::Table,
     grid: &LoopGrid,
     what: &str,
-) -> Result<T, String> {
-    defaults.adopt(grid);
+) -> Result<Resolved<T>, String> {
     let s = merged(defaults, overrides, what)?;
-    s.check_on(grid)
-        .map_err(|e| format!("{what} settings: {e}"))?;
-    Ok(s)
+    resolve(s, grid).map_err(|e| format!("{what} settings: {e}"))
 }
 
 /// `over` merged into `base`: nested tables key by key, any other value replaces
@@ -276,19 +277,7 @@ fn merged<T: Serialize + DeserializeOwned>(
     }
 }
 
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Hash,
-    PartialOrd,
-    Ord,
-    Serialize,
-    Deserialize,
-    clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum PredictorKind {
     /// Payne–Whitham traffic model + unscented Kalman filter (the paper's predictor;

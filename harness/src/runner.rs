@@ -9,7 +9,7 @@ use crate::registry::PredictorKind;
 use crate::results::{file, write_expected_runs, ResultsDir, RunDir};
 use crate::results::{overrides_json, Paths, RunRow, RunSpec};
 use crate::sim::{run_closed_loop, CycleRecord, LoopSettings};
-use crate::sweep::variants;
+use crate::sweep::{check_as_file, select, variants};
 use crate::table::{rows_to_df, write_csv, write_json};
 use anyhow::{bail, Context, Result};
 use ecoshift_models::scenario::{manifest, Scenario};
@@ -33,6 +33,8 @@ pub fn expand(exp: &Experiment, paths: &Paths) -> Result<Vec<RunSpec>> {
     scen.dedup();
     let mut vehicles = Vec::new();
     for base in &exp.vehicles {
+        check_as_file(base, &paths.vehicle(base), &exp.sweeps)
+            .with_context(|| format!("experiment `{}`", exp.name))?;
         for v in variants(base, &exp.sweeps)? {
             if !v.overrides.is_empty() {
                 // Fail before any run, naming the variant and the field.
@@ -46,7 +48,7 @@ pub fn expand(exp: &Experiment, paths: &Paths) -> Result<Vec<RunSpec>> {
     // A selection that selects nothing is a typo, not a smaller experiment.
     for (i, strat) in exp.strategies.iter().enumerate() {
         for p in strat.vehicles.iter().flatten() {
-            if !vehicles.iter().any(|v| v.selected_by(p)) {
+            if select(&vehicles, p).next().is_none() {
                 bail!(
                     "experiment `{}`: strategies[{i}] (`{}` `{}`): field `vehicles`: `{p}` selects none of the experiment's vehicles ({})",
                     exp.name,
@@ -62,11 +64,10 @@ pub fn expand(exp: &Experiment, paths: &Paths) -> Result<Vec<RunSpec>> {
         for strat in &exp.strategies {
             for var in &vehicles {
                 let veh = &var.name;
-                if strat
-                    .vehicles
-                    .as_ref()
-                    .is_some_and(|v| !v.iter().any(|p| var.selected_by(p)))
-                {
+                if strat.vehicles.as_ref().is_some_and(|v| {
+                    !v.iter()
+                        .any(|p| select(&vehicles, p).any(|s| s.name == var.name))
+                }) {
                     continue;
                 }
                 let suite = id.split('/').next().unwrap_or("");

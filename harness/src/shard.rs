@@ -247,7 +247,7 @@ mod tests {
         let strat = ["follower", "dp", "nmpc", "relaxed-nmpc", "miqp"];
         for (s, d) in scen {
             for k in strat {
-                for veh in ["single-speed", "three-speed", "three-speed-eta93"] {
+                for veh in ["single-speed", "three-speed", "three-speed@eta=0.93"] {
                     for seed in 0..2 {
                         v.push((
                             format!("{s}__{k}-default__{veh}__ukf-pw__s{seed}__0123456789"),

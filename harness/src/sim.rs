@@ -184,6 +184,7 @@ pub fn run_closed_loop_observed(
     };
     let mut recorder = Recorder {
         sc,
+        grid: settings.grid(),
         n_gears: vehicle.n_gears(),
         filter: settings
             .safety_filter
@@ -217,6 +218,7 @@ pub fn run_closed_loop_observed(
 /// signal states.
 struct Recorder<'a> {
     sc: &'a Scenario,
+    grid: LoopGrid,
     n_gears: usize,
     filter: Option<SafetyFilter>,
     steps: Vec<StepRow>,
@@ -228,7 +230,7 @@ impl LoopObserver for Recorder<'_> {
         let usable = plan_is_usable(plan, self.n_gears);
         if !usable {
             let status = plan.status;
-            *plan = fallback_plan(input);
+            *plan = fallback_plan(input, &self.grid);
             plan.status = if status.is_success() {
                 SolveStatus::NumericalFailure
             } else {

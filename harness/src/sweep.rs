@@ -92,7 +92,15 @@ impl Sweep {
     }
 }
 
-/// Every variant of `base` under `sweeps` (just `base` when none applies).
+/// The label of a sweep point that keeps the vehicle file's own value.
+pub const AS_FILE: &str = "as-file";
+
+/// Every variant of `base` under `sweeps` (just `base` when none applies). The
+/// variant whose every point is [`AS_FILE`] changes nothing: it *is* `base`
+/// (named so, without overrides), so a sweep can add a point to a vehicle
+/// without renaming the vehicle itself (`experiments/paper.toml`'s
+/// `three-speed@eta=0.93` beside `three-speed`); [`check_as_file`] holds each
+/// such point to the file's value.
 pub fn variants(base: &str, sweeps: &[Sweep]) -> Result<Vec<VehicleVariant>> {
     let mut out = vec![VehicleVariant {
         name: base.to_owned(),
@@ -120,19 +128,92 @@ pub fn variants(base: &str, sweeps: &[Sweep]) -> Result<Vec<VehicleVariant>> {
         out = next;
         first = false;
     }
+    for v in &mut out {
+        let parts = v.name.split_once('@').map(|(_, rest)| rest);
+        let all_as_file = parts.is_some_and(|rest| {
+            rest.split(',')
+                .all(|kv| kv.split_once('=').is_some_and(|(_, l)| l == AS_FILE))
+        });
+        if all_as_file {
+            v.name = base.to_owned();
+            v.overrides.clear();
+        }
+    }
     Ok(out)
+}
+
+/// Each point labelled [`AS_FILE`] that applies to `base` must hold the value
+/// the vehicle file at `path` holds at the sweep's field: the label says
+/// "unchanged", and a variant named so is the file itself. The file is read
+/// only when such a point applies (a missing vehicle is otherwise a failed run,
+/// not an error of the experiment).
+pub fn check_as_file(base: &str, path: &std::path::Path, sweeps: &[Sweep]) -> Result<()> {
+    let mut file: Option<toml::Value> = None;
+    for s in sweeps.iter().filter(|s| s.applies_to(base)) {
+        for (k, value) in s.values.iter().enumerate() {
+            if s.label(k)? != AS_FILE {
+                continue;
+            }
+            if file.is_none() {
+                let t = ecoshift_models::vehicle_override::overridden_table(path, &[])?;
+                file = Some(toml::Value::Table(t));
+            }
+            let mut at = file.as_ref();
+            for key in s.field.split('.') {
+                at = at.and_then(|t| t.get(key));
+            }
+            let same = match (at, value) {
+                (Some(toml::Value::Float(a)), toml::Value::Float(b)) => a == b,
+                (Some(toml::Value::Integer(a)), toml::Value::Float(b))
+                | (Some(toml::Value::Float(b)), toml::Value::Integer(a)) => *a as f64 == *b,
+                (Some(a), b) => a == b,
+                (None, _) => false,
+            };
+            if !same {
+                bail!(
+                    "sweep `{}`: point {k} is labelled `{AS_FILE}` but its value {value} differs \
+                     from the vehicle file `{base}`'s `{}` ({})",
+                    s.name,
+                    s.field,
+                    at.map_or("absent".into(), |v| v.to_string())
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 impl VehicleVariant {
     /// Whether a strategy's `vehicles` entry selects this variant: its base name
     /// (every variant of that vehicle), its exact name, or a pattern in which `*`
     /// stands for any text, e.g. `three-speed@motor=id3,*mass=1848*`.
+    /// (A pattern that is exactly one variant's name selects that variant
+    /// alone: [`select`].)
     pub fn selected_by(&self, pattern: &str) -> bool {
         if pattern == self.base || pattern == self.name {
             return true;
         }
         pattern.contains('*') && glob_match(pattern, &self.name)
     }
+}
+
+/// The variants a strategy's `vehicles` entry `pattern` selects: the one so
+/// named when there is one (so `three-speed` names the plain vehicle when the
+/// experiment also has `three-speed@eta=0.93`), else every variant it matches
+/// ([`VehicleVariant::selected_by`]).
+pub fn select<'a>(
+    vehicles: &'a [VehicleVariant],
+    pattern: &str,
+) -> impl Iterator<Item = &'a VehicleVariant> + 'a {
+    let exact = vehicles.iter().any(|v| v.name == pattern);
+    let pattern = pattern.to_owned();
+    vehicles.iter().filter(move |v| {
+        if exact {
+            v.name == pattern
+        } else {
+            v.selected_by(&pattern)
+        }
+    })
 }
 
 /// `*`-only glob over the whole of `text`.
@@ -178,5 +259,61 @@ mod selection_tests {
         // Without a `*` a pattern is a name: no prefix matching.
         assert!(!v.selected_by("three-speed@motor=id3"));
         assert!(!variant("three-speed@a=1").selected_by("three-speed@a=1*a=1"));
+    }
+
+    fn eta_sweep() -> Sweep {
+        Sweep {
+            name: "eta".into(),
+            field: "transmission.efficiency".into(),
+            values: vec![toml::Value::Float(0.83), toml::Value::Float(0.93)],
+            labels: Some(vec![AS_FILE.into(), "0.93".into()]),
+            vehicles: Some(vec!["three-speed".into()]),
+        }
+    }
+
+    #[test]
+    fn the_variant_that_changes_nothing_is_the_vehicle_itself_and_an_exact_name_selects_it_alone() {
+        let vs = variants("three-speed", &[eta_sweep()]).unwrap();
+        let names: Vec<&str> = vs.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["three-speed", "three-speed@eta=0.93"]);
+        assert!(vs[0].overrides.is_empty());
+        assert_eq!(vs[1].overrides.len(), 1);
+        let picked: Vec<&str> = select(&vs, "three-speed")
+            .map(|v| v.name.as_str())
+            .collect();
+        assert_eq!(picked, ["three-speed"]);
+        let picked: Vec<&str> = select(&vs, "three-speed@*")
+            .map(|v| v.name.as_str())
+            .collect();
+        assert_eq!(picked, ["three-speed@eta=0.93"]);
+        // Without a variant of that exact name, the base name selects them all.
+        let motors = variants(
+            "three-speed",
+            &[Sweep {
+                labels: None,
+                ..eta_sweep()
+            }],
+        )
+        .unwrap();
+        assert_eq!(select(&motors, "three-speed").count(), 2);
+    }
+
+    #[test]
+    fn an_as_file_point_must_hold_the_files_value() {
+        let dir = tempfile::tempdir().unwrap();
+        let (file, other) = (dir.path().join("a.toml"), dir.path().join("b.toml"));
+        std::fs::write(&file, "[transmission]\nefficiency = 0.83").unwrap();
+        std::fs::write(&other, "[transmission]\nefficiency = 0.85").unwrap();
+        check_as_file("three-speed", &file, &[eta_sweep()]).unwrap();
+        let e = check_as_file("three-speed", &other, &[eta_sweep()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`as-file`") && e.contains("transmission.efficiency") && e.contains("0.85"),
+            "{e}"
+        );
+        // A sweep that does not apply to the vehicle does not read it.
+        let missing = dir.path().join("none.toml");
+        check_as_file("single-speed", &missing, &[eta_sweep()]).unwrap();
     }
 }

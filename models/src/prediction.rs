@@ -60,6 +60,19 @@ pub struct LeadPrediction {
 }
 
 impl LeadPrediction {
+    /// `n` samples from `t0_s` every `dt_s` that all say position `pos_m` and
+    /// speed `speed_m_s`, σ = 0 (test situations: a lead seen standing, or a
+    /// deliberately inconsistent one).
+    pub fn held(t0_s: f64, dt_s: f64, n: usize, pos_m: f64, speed_m_s: f64, source: &str) -> Self {
+        LeadPrediction {
+            t0_s,
+            dt_s,
+            pos_m: vec![pos_m; n],
+            speed_m_s: vec![speed_m_s; n],
+            sigma_pos_m: vec![0.0; n],
+            source: source.into(),
+        }
+    }
     pub fn len(&self) -> usize {
         self.pos_m.len()
     }

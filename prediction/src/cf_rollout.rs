@@ -126,6 +126,12 @@ impl Samples {
             self.0.push(x);
         }
     }
+    /// The `q` quantile clamped to `range`, or `prior` while fewer than five
+    /// samples are in.
+    fn estimate(&self, q: f64, prior: f64, range: (f64, f64)) -> f64 {
+        self.quantile(q)
+            .map_or(prior, |x| x.clamp(range.0, range.1))
+    }
     fn quantile(&self, q: f64) -> Option<f64> {
         if self.0.len() < 5 {
             return None;
@@ -166,22 +172,10 @@ impl CfRollout {
     pub fn estimate(&self) -> Idm {
         let p = self.cfg.prior;
         Idm {
-            desired_speed_m_s: self
-                .speeds
-                .quantile(0.95)
-                .map_or(p.desired_speed_m_s, |v| v.clamp(8.0, 40.0)),
-            headway_s: self
-                .headways
-                .quantile(0.5)
-                .map_or(p.headway_s, |h| h.clamp(0.5, 3.0)),
-            accel_m_s2: self
-                .accels
-                .quantile(0.9)
-                .map_or(p.accel_m_s2, |a| a.clamp(0.5, 4.0)),
-            decel_m_s2: self
-                .decels
-                .quantile(0.9)
-                .map_or(p.decel_m_s2, |b| b.clamp(1.0, 5.0)),
+            desired_speed_m_s: self.speeds.estimate(0.95, p.desired_speed_m_s, (8.0, 40.0)),
+            headway_s: self.headways.estimate(0.5, p.headway_s, (0.5, 3.0)),
+            accel_m_s2: self.accels.estimate(0.9, p.accel_m_s2, (0.5, 4.0)),
+            decel_m_s2: self.decels.estimate(0.9, p.decel_m_s2, (1.0, 5.0)),
             standstill_gap_m: p.standstill_gap_m,
         }
     }

@@ -8,6 +8,7 @@ use ecoshift_models::plant::EgoState;
 use ecoshift_models::scenario::manifest::load_scenario;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::dp::{DpSettings, DpSolution};
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::Path;
 use std::time::Duration;
 
@@ -44,7 +45,9 @@ fn bench(c: &mut Criterion) {
             let settings = match preset {
                 "fine" => DpSettings::fine(),
                 _ => DpSettings::coarse(),
-            };
+            }
+            .on_paper_loop()
+            .expect("a preset resolves");
             group.bench_function(format!("{scenario}/{vname}/{preset}"), |b| {
                 b.iter(|| {
                     DpSolution::solve(&settings, &veh, &sc.lead, sc.end_time_s, start)

@@ -14,6 +14,7 @@ use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::solve::{solve_cycle, warm_starts, PreviousPlan};
 use ecoshift_strategies::mpc::testbed::{closed_loop, CycleRecord};
 use ecoshift_strategies::mpc::{build, CutoffForm, GearForm, MpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::Path;
 
 fn settings() -> MpcSettings {
@@ -35,7 +36,7 @@ fn bench(c: &mut Criterion) {
     let veh = Vehicle::load(&root.join("vehicles/three-speed.toml")).unwrap();
     let sc = load_scenario(&root.join("scenarios/paper-sumo/run-01/manifest.toml")).unwrap();
     let s = settings();
-    let mut m = Miqp::new(s.clone());
+    let mut m = Miqp::new(s.clone().on_paper_loop().unwrap());
     let run = closed_loop(&veh, &sc, &mut m, 60.0, 1.0);
     // A handful of cycles spread over the run (launch, cruise, approach, stop).
     let picks: Vec<usize> = [2usize, 12, 24, 36, 48, 58]
@@ -51,7 +52,7 @@ fn bench(c: &mut Criterion) {
         let rec: &CycleRecord = &run.cycles[i];
         let prev = (i > 0).then(|| PreviousPlan {
             t0_s: run.cycles[i - 1].ego.time_s,
-            dt_s: s.dt_s,
+            dt_s: m.settings().grid().dt_s(),
             gear: run.cycles[i - 1].plan.gear.clone(),
         });
         let input = PlanInput {
@@ -62,9 +63,19 @@ fn bench(c: &mut Criterion) {
             time_limit_s: time_limit,
             oracle: None,
         };
-        let mp = build(&input, &s).unwrap();
-        let starts = warm_starts(&mp, &s, prev.as_ref());
-        let sol = solve_cycle(&mp, &veh, &s, time_limit, &starts);
+        let mp = build(&input, s.clone().on_paper_loop().unwrap().as_ref()).unwrap();
+        let starts = warm_starts(
+            &mp,
+            s.clone().on_paper_loop().unwrap().as_ref(),
+            prev.as_ref(),
+        );
+        let sol = solve_cycle(
+            &mp,
+            &veh,
+            s.clone().on_paper_loop().unwrap().as_ref(),
+            time_limit,
+            &starts,
+        );
         let o = &sol.outcome;
         eprintln!(
             "cycle {i} t={:.1} v={:.2}: {:?} nodes {} relaxations {} iterations {} gap {:?} vars {} rows {}",
@@ -72,10 +83,18 @@ fn bench(c: &mut Criterion) {
             o.gap, mp.problem.n_vars(), mp.problem.rows.len()
         );
         g.bench_with_input(BenchmarkId::new("build", i), &i, |b, _| {
-            b.iter(|| build(&input, &s).unwrap())
+            b.iter(|| build(&input, s.clone().on_paper_loop().unwrap().as_ref()).unwrap())
         });
         g.bench_with_input(BenchmarkId::new("solve", i), &i, |b, _| {
-            b.iter(|| solve_cycle(&mp, &veh, &s, time_limit, &starts))
+            b.iter(|| {
+                solve_cycle(
+                    &mp,
+                    &veh,
+                    s.clone().on_paper_loop().unwrap().as_ref(),
+                    time_limit,
+                    &starts,
+                )
+            })
         });
     }
     g.finish();

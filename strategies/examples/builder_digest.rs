@@ -8,7 +8,7 @@
 use ecoshift_models::recorded::read_dir;
 use ecoshift_strategies::mpc::settings::*;
 use ecoshift_strategies::mpc::{build, MpcSettings};
-use ecoshift_testkit::{repo, vehicle};
+use ecoshift_testkit::{repo, vehicle, vehicle_variant};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
@@ -16,8 +16,14 @@ fn main() {
     let set = read_dir(&repo().join("benches/instances")).unwrap();
     let mut all = DefaultHasher::new();
     let mut count = 0;
-    for vehicle_name in ["three-speed", "single-speed", "three-speed-eta93"] {
-        let veh = vehicle(vehicle_name);
+    // The third is the paper experiment's eta ablation, `three-speed@eta=0.93`.
+    let vehicles = [
+        vehicle("three-speed"),
+        vehicle("single-speed"),
+        vehicle_variant("three-speed", "transmission.efficiency", 0.93),
+    ];
+    for veh in &vehicles {
+        let vehicle_name = veh.name();
         for rec in &set {
             let input = rec.plan_input(&veh);
             for gear in [GearForm::BigM, GearForm::Hull] {
@@ -37,7 +43,7 @@ fn main() {
                                     mccormick,
                                 };
                                 let s = MpcSettings::builder().formulation(f).build().unwrap();
-                                let text = match build(&input, &s) {
+                                let text = match build(&input, s.as_ref()) {
                                     Ok(mp) => format!("{:?}", mp),
                                     Err(e) => format!("ERR {e:?}"),
                                 };

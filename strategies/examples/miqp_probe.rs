@@ -17,6 +17,7 @@ use ecoshift_models::Vehicle;
 use ecoshift_strategies::bnb::{self, ClarabelBackend, RelaxationBackend};
 use ecoshift_strategies::mpc::solve::{relaxation_backend, warm_starts};
 use ecoshift_strategies::mpc::{build, MpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::Path;
 use std::time::Instant;
 
@@ -59,6 +60,10 @@ fn main() {
         settings.relaxation_backend =
             serde_json::from_str(&format!("\"{b}\"")).expect("a backend name");
     }
+    let on = settings
+        .clone()
+        .on_paper_loop()
+        .expect("the probe's settings resolve");
     let veh = Vehicle::load(&root.join(format!("vehicles/{vehicle}.toml"))).expect("vehicle");
     let cycles = read_dir(&root.join("benches/instances")).expect("instances");
     // PROBE_CSV=path: also one CSV row per instance (for benches/verification).
@@ -85,7 +90,7 @@ fn main() {
     };
     for rec in cycles.iter().filter(|r| wanted(&r.id)) {
         let input = rec.plan_input(&veh);
-        let mp = build(&input, &settings).expect("build");
+        let mp = build(&input, on.as_ref()).expect("build");
         let p = &mp.problem;
         let t0 = Instant::now();
         let mut be = ClarabelBackend::new(p, settings.clarabel).expect("backend");
@@ -95,7 +100,7 @@ fn main() {
         let root_ms = t0.elapsed().as_secs_f64() * 1e3;
         let mut bs = settings.bnb.clone();
         bs.time_limit_s = limit;
-        let starts = warm_starts(&mp, &settings, None);
+        let starts = warm_starts(&mp, on.as_ref(), None);
         let t1 = Instant::now();
         let mut be2 = relaxation_backend(p, &settings).expect("backend");
         let out = bnb::solve(p, be2.as_mut(), &bs, &starts);
@@ -141,7 +146,7 @@ fn main() {
                         .sum::<f64>();
                 let cf: f64 =
                     l.a.iter()
-                        .map(|&j| settings.w2 * settings.dt_s * x[j] * x[j])
+                        .map(|&j| settings.w2 * on.grid().dt_s() * x[j] * x[j])
                         .sum();
                 let fr: Vec<String> =
                     l.g.iter()

@@ -13,6 +13,7 @@ use ecoshift_models::strategy::Strategy;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::MpcSettings;
+use ecoshift_strategies::settings::StrategySettings;
 use serde_json::Value;
 use std::path::Path;
 use std::time::Instant;
@@ -59,7 +60,7 @@ fn main() {
     for rec in &cycles {
         let mut input = rec.plan_input(&veh);
         input.time_limit_s = budget;
-        let mut m = Miqp::new(settings.clone());
+        let mut m = Miqp::new(settings.clone().on_paper_loop().unwrap());
         m.prepare(&input);
         let t = Instant::now();
         let plan = m.plan(&input);

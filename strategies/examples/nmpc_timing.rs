@@ -20,6 +20,7 @@ use ecoshift_strategies::enumerate::Enum;
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::testbed::truth_prediction;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -158,11 +159,16 @@ fn main() {
     let ts = Vehicle::load(&root.join("vehicles/three-speed.toml")).expect("three-speed vehicle");
     let want = |group: &str| which == "all" || which == group;
     if want("nmpc") {
-        run("nmpc single-speed", &ss, Nmpc::new(nmpc_settings()), dur);
+        run(
+            "nmpc single-speed",
+            &ss,
+            Nmpc::new(nmpc_settings().on_paper_loop().unwrap()),
+            dur,
+        );
         run(
             "nmpc three-speed (gear 1)",
             &ts,
-            Nmpc::new(nmpc_settings()),
+            Nmpc::new(nmpc_settings().on_paper_loop().unwrap()),
             dur,
         );
     }
@@ -173,13 +179,23 @@ fn main() {
             shift_hysteresis: hysteresis.unwrap_or(RelaxedNmpcSettings::default().shift_hysteresis),
             ..Default::default()
         };
-        run("relaxed-nmpc three-speed", &ts, RelaxedNmpc::new(s), dur);
+        run(
+            "relaxed-nmpc three-speed",
+            &ts,
+            RelaxedNmpc::new(s.on_paper_loop().unwrap()),
+            dur,
+        );
     }
     if want("nmpc-osqp") {
         let mut s = ecoshift_strategies::nmpc::NmpcSettings::default();
         s.sqp.qp_backend = ecoshift_strategies::qp::QpBackendKind::Osqp;
         s.sqp.qp.preset = ecoshift_strategies::qp::TolerancePreset::Low;
-        run("nmpc single-speed (osqp)", &ss, Nmpc::new(s), dur);
+        run(
+            "nmpc single-speed (osqp)",
+            &ss,
+            Nmpc::new(s.on_paper_loop().unwrap()),
+            dur,
+        );
     }
     if want("enum") {
         run("enum single-speed", &ss, Enum::default(), dur);

@@ -8,6 +8,7 @@ use ecoshift_models::recorded::read;
 use ecoshift_models::strategy::Strategy;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::{Path, PathBuf};
 
 fn main() {
@@ -30,7 +31,7 @@ fn main() {
     };
     let mut settings = NmpcSettings::default();
     settings.sqp.trace = true;
-    let mut nmpc = Nmpc::new(settings);
+    let mut nmpc = Nmpc::new(settings.on_paper_loop().unwrap());
     let input = rec.plan_input(&veh);
     nmpc.prepare(&input);
     let plan = nmpc.plan(&input);

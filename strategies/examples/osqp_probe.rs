@@ -4,28 +4,13 @@
 //! cycle. `cargo run --release -p ecoshift-strategies --example osqp_probe [real]`
 //! (`ECOSHIFT_OSQP_VERBOSE=1` prints OSQP's iteration log).
 
-use ecoshift_strategies::qp::{QpBackendKind, QpData, QpOptions};
+use ecoshift_strategies::qp::{QpBackendKind, QpOptions};
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("real") {
         real::run();
     }
-    let d = QpData {
-        n: 3,
-        p: vec![(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0)],
-        q: vec![-1.0, -2.0, 0.0],
-        a: vec![
-            (0, 0, 1.0),
-            (0, 1, 1.0),
-            (0, 2, 1.0),
-            (1, 0, 1.0),
-            (1, 1, -1.0),
-            (2, 0, 1.0),
-            (3, 1, 1.0),
-            (4, 2, 1.0),
-        ],
-        l: vec![5.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0],
-        u: vec![5.0, 0.2, 1.0, 1.0, 1.0],
-    };
+    // x0 + x1 + x2 = 5 with every x ≤ 1: infeasible.
+    let d = ecoshift_testkit::small_qp(5.0);
     let mut o = QpOptions::default();
     o.max_iter_osqp = 200;
     let mut b = QpBackendKind::Osqp.setup(&d, &o).unwrap();
@@ -39,13 +24,18 @@ pub mod real {
     use ecoshift_strategies::bnb::{ClarabelBackend, QpRelaxation, RelaxationBackend};
     use ecoshift_strategies::mpc::{build, MpcSettings};
     use ecoshift_strategies::qp::{QpBackendKind, QpOptions, TolerancePreset};
+    use ecoshift_strategies::settings::paper_defaults;
     use std::time::Instant;
     /// The root relaxation of a recorded following cycle, three-speed vehicle.
     pub fn run() {
         let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
         let veh = Vehicle::load(&root.join("vehicles/three-speed.toml")).unwrap();
         let rec = read(&root.join("benches/instances/paper-sumo-run-01-c0056.json")).unwrap();
-        let mp = build(&rec.plan_input(&veh), &MpcSettings::default()).unwrap();
+        let mp = build(
+            &rec.plan_input(&veh),
+            paper_defaults::<MpcSettings>().as_ref(),
+        )
+        .unwrap();
         let p = &mp.problem;
         println!("vars {} rows {}", p.n_vars(), p.rows.len());
         let lb: Vec<f64> = p.vars.iter().map(|v| v.lb).collect();

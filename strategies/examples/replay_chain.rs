@@ -7,6 +7,7 @@ use ecoshift_models::recorded::read_dir;
 use ecoshift_models::strategy::Strategy;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::{Path, PathBuf};
 
 fn main() {
@@ -19,12 +20,12 @@ fn main() {
         Some("nmpc") => {
             let mut st = NmpcSettings::default();
             st.sqp.trace = trace;
-            Box::new(Nmpc::new(st))
+            Box::new(Nmpc::new(st.on_paper_loop().unwrap()))
         }
         _ => {
             let mut st = RelaxedNmpcSettings::default();
             st.nmpc.sqp.trace = trace;
-            Box::new(RelaxedNmpc::new(st))
+            Box::new(RelaxedNmpc::new(st.on_paper_loop().unwrap()))
         }
     };
     for rec in &chain {

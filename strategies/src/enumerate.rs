@@ -31,6 +31,8 @@ use crate::mpc::solution::{base_stats, diagnostics, fallback_plan, plan_from};
 use crate::mpc::solve::relaxation_backend;
 use crate::mpc::solve::PreviousPlan;
 use crate::mpc::{BuildError, MpcProblem, MpcSettings, ShiftMemory};
+use crate::settings::{PlanGrid, Resolved, SettingsError, StrategySettings};
+use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
 use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
@@ -40,8 +42,11 @@ use std::time::Instant;
 #[serde(default, deny_unknown_fields)]
 pub struct EnumSettings {
     pub mpc: MpcSettings,
-    /// Steps k at which the single up- or downshift may happen.
-    pub shift_steps: Vec<usize>,
+    /// Steps k at which the single up- or downshift may happen; none (default)
+    /// = [`EnumSettings::DEFAULT_SHIFT_STEPS`] inside the horizon (chosen for
+    /// N = 50). Steps set explicitly must lie inside the horizon.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shift_steps: Option<Vec<usize>>,
     /// Worker threads (local rayon pool); 1 = sequential.
     pub threads: usize,
     /// Skip schedules whose root relaxation bound is not below the incumbent.
@@ -54,7 +59,7 @@ impl Default for EnumSettings {
     fn default() -> Self {
         EnumSettings {
             mpc: MpcSettings::default(),
-            shift_steps: vec![0, 2, 5, 10, 15, 20, 30, 40],
+            shift_steps: None,
             threads: 1,
             prune: true,
             warm_start: true,
@@ -79,7 +84,7 @@ pub fn schedules(n: usize, n_gears: usize, engaged: usize, ks: &[usize]) -> Vec<
 }
 
 pub struct Enum {
-    settings: EnumSettings,
+    settings: Resolved<EnumSettings>,
     pool: Option<rayon::ThreadPool>,
     prepared: Option<(f64, Result<MpcProblem, BuildError>)>,
     prev: Option<PreviousPlan>,
@@ -88,18 +93,42 @@ pub struct Enum {
 }
 
 impl EnumSettings {
-    /// Check every value; the error names the field.
-    pub fn validate(&self) -> Result<(), String> {
-        self.mpc.validate().map_err(|e| format!("mpc: {e}"))?;
+    pub const DEFAULT_SHIFT_STEPS: &'static [usize] = &[0, 2, 5, 10, 15, 20, 30, 40];
+
+    /// The shift steps (those past the horizon are never used: [`schedules`]).
+    pub fn shift_steps(&self) -> &[usize] {
+        self.shift_steps
+            .as_deref()
+            .unwrap_or(Self::DEFAULT_SHIFT_STEPS)
+    }
+}
+
+impl StrategySettings for EnumSettings {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+        self.mpc.plan_grid_in(g, "mpc")
+    }
+    fn validate_on(&self, grid: &PlanGrid) -> Result<(), SettingsError> {
+        let invalid = SettingsError::Invalid;
+        self.mpc
+            .validate()
+            .map_err(|e| invalid(format!("mpc: {e}")))?;
         if self.threads == 0 {
-            return Err("field `threads`: expected at least 1".into());
+            return Err(invalid("field `threads`: expected at least 1".into()));
         }
-        Ok(())
+        let n = grid.steps();
+        match self.shift_steps.iter().flatten().find(|&&k| k >= n) {
+            Some(k) => Err(SettingsError::OffLoop(format!(
+                "field `shift_steps`: step {k} is not inside the horizon of N = {n} steps \
+                 ({} s at {} s)",
+                grid.plan.horizon_s, grid.plan.dt_s
+            ))),
+            None => Ok(()),
+        }
     }
 }
 
 impl Enum {
-    pub fn new(settings: EnumSettings) -> Self {
+    pub fn new(settings: Resolved<EnumSettings>) -> Self {
         let pool = (settings.threads > 1)
             .then(|| {
                 rayon::ThreadPoolBuilder::new()
@@ -119,13 +148,13 @@ impl Enum {
     /// This cycle's problem: the MIQP with the shift rows of `mpc.gear_change`.
     fn build(&self, input: &PlanInput<'_>) -> Result<MpcProblem, BuildError> {
         let ctx = self.shifts.context(input.ego.time_s, input.ego.gear);
-        build_shift_aware(input, &self.settings.mpc, ctx)
+        build_shift_aware(input, self.settings.part(|s| &s.mpc), ctx)
     }
 }
 
 impl Default for Enum {
     fn default() -> Self {
-        Self::new(EnumSettings::default())
+        Self::new(crate::settings::paper_defaults())
     }
 }
 
@@ -231,7 +260,8 @@ impl Strategy for Enum {
 
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         let s = &self.settings;
-        let (n, dt) = (s.mpc.steps(), s.mpc.dt_s);
+        let grid = *s.grid();
+        let (n, dt) = (grid.steps(), grid.dt_s());
         let built = match self.prepared.take() {
             Some((t, b)) if t == input.ego.time_s => b,
             _ => self.build(input),
@@ -243,15 +273,7 @@ impl Strategy for Enum {
                 self.shifts.reset();
                 let mut stats = SolveStats::default();
                 stats.extra.insert(e.stat_key().into(), 1.0);
-                return fallback_plan(
-                    input,
-                    n,
-                    dt,
-                    s.mpc.h_min_s,
-                    s.mpc.d_min_m,
-                    SolveStatus::Fallback,
-                    stats,
-                );
+                return fallback_plan(input, &grid, SolveStatus::Fallback, stats);
             }
         };
         let ng = mp.layout.n_gears;
@@ -264,7 +286,7 @@ impl Strategy for Enum {
         } else {
             mp.data.gear
         };
-        let mut scheds = schedules(n, ng, from, &s.shift_steps);
+        let mut scheds = schedules(n, ng, from, s.shift_steps());
         // Order: previous plan shifted, constant engaged gear, the rest.
         let mut first: Vec<Vec<usize>> = vec![];
         if s.warm_start {
@@ -361,7 +383,7 @@ impl Strategy for Enum {
                     .map(base_stats)
                     .unwrap_or_default();
                 stats.extra.insert("fallback".into(), 1.0);
-                fallback_plan(input, n, dt, s.mpc.h_min_s, s.mpc.d_min_m, status, stats)
+                fallback_plan(input, &grid, status, stats)
             }
         };
         let st = &mut plan.stats;

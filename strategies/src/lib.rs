@@ -18,6 +18,8 @@
 //! * [`enumerate`]: `enum`, gear-schedule enumeration with exact fixed-gear subproblems.
 //! * [`external`]: `external`, any program as a controller over the JSON-lines
 //!   protocol of `docs/protocol.md`.
+//! * [`settings`]: the one path from a strategy's settings to what it plans
+//!   on (optional overrides of the loop's grid, resolved and checked once).
 //! * [`export`]: instance export (free MPS with SOS/QUADOBJ, CPLEX LP, JSON).
 //! * `highs_oa` (feature `highs`): HiGHS as an independent MILP comparator
 //!   (outer-approximated objective, SOS sets with binaries; `milp::outer`).
@@ -31,9 +33,9 @@ pub mod external;
 pub mod follower;
 #[cfg(feature = "highs")]
 pub mod highs_oa;
-pub mod loop_grid;
 pub mod milp;
 pub mod miqp;
 pub mod mpc;
 pub mod nmpc;
 pub mod qp;
+pub mod settings;

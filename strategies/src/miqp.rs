@@ -20,10 +20,11 @@ use crate::mpc::shifting::build_shift_aware;
 use crate::mpc::solution::{base_stats, fallback_plan};
 use crate::mpc::solve::{solve_cycle, warm_starts_seeded, PreviousPlan};
 use crate::mpc::{BuildError, MpcProblem, MpcSettings, ShiftMemory};
+use crate::settings::Resolved;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStatus, Strategy};
 
 pub struct Miqp {
-    settings: MpcSettings,
+    settings: Resolved<MpcSettings>,
     prepared: Option<(f64, Result<MpcProblem, BuildError>)>,
     prev: Option<PreviousPlan>,
     /// The gears commanded so far (for `gear_change`'s penalty and dwell).
@@ -41,8 +42,8 @@ pub struct Miqp {
 }
 
 impl Miqp {
-    pub fn new(settings: MpcSettings) -> Self {
-        let (seeds, unavailable) = ScheduleSeed::all(&settings);
+    pub fn new(settings: Resolved<MpcSettings>) -> Self {
+        let (seeds, unavailable) = ScheduleSeed::all(settings.as_ref());
         Miqp {
             seeds,
             seeds_unavailable: unavailable.len(),
@@ -58,7 +59,7 @@ impl Miqp {
     pub fn label(&self) -> String {
         format!("miqp/{}", self.settings.formulation.label())
     }
-    pub fn settings(&self) -> &MpcSettings {
+    pub fn settings(&self) -> &Resolved<MpcSettings> {
         &self.settings
     }
     /// The problem of the most recent `plan` call (None before the first).
@@ -81,13 +82,13 @@ impl Miqp {
     /// This cycle's problem: the MIQP with the shift rows of `gear_change`.
     fn build(&self, input: &PlanInput<'_>) -> Result<MpcProblem, BuildError> {
         let ctx = self.shifts.context(input.ego.time_s, input.ego.gear);
-        build_shift_aware(input, &self.settings, ctx)
+        build_shift_aware(input, self.settings.as_ref(), ctx)
     }
 }
 
 impl Default for Miqp {
     fn default() -> Self {
-        Self::new(MpcSettings::default())
+        Self::new(crate::settings::paper_defaults())
     }
 }
 
@@ -105,8 +106,9 @@ impl Strategy for Miqp {
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
         // The budget covers the seeds' own solves too.
         let started = std::time::Instant::now();
-        let s = &self.settings;
-        let (n, dt) = (s.steps(), s.dt_s);
+        let s = self.settings.as_ref();
+        let grid = *s.grid();
+        let (n, dt) = (grid.steps(), grid.dt_s());
         let built = match self.prepared.take() {
             Some((t, b)) if t == input.ego.time_s || (t.is_nan() && input.ego.time_s.is_nan()) => b,
             _ => self.build(input),
@@ -122,15 +124,7 @@ impl Strategy for Miqp {
                 self.last_outcome = None;
                 // A cycle without a usable state cannot date its gear commands.
                 self.shifts.reset();
-                return fallback_plan(
-                    input,
-                    n,
-                    dt,
-                    s.h_min_s,
-                    s.d_min_m,
-                    SolveStatus::Fallback,
-                    stats,
-                );
+                return fallback_plan(input, &grid, SolveStatus::Fallback, stats);
             }
         };
         // A single gear has no schedule to seed.
@@ -175,7 +169,7 @@ impl Strategy for Miqp {
                 let mut stats = base_stats(&sol.outcome);
                 stats.extra.insert("fallback".into(), 1.0);
                 self.prev = None;
-                fallback_plan(input, n, dt, s.h_min_s, s.d_min_m, status, stats)
+                fallback_plan(input, &grid, status, stats)
             }
         };
         self.last = Some(mp);

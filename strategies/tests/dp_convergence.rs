@@ -8,6 +8,7 @@ mod dp_support;
 use dp_support::{scenario, vehicle};
 use ecoshift_models::plant::EgoState;
 use ecoshift_strategies::dp::{DpSettings, DpSolution};
+use ecoshift_strategies::settings::StrategySettings;
 
 fn lead(t: f64) -> f64 {
     // Cruise, slow down, speed up again: gives the optimizer something to do.
@@ -35,6 +36,7 @@ fn the_fine_optimum_is_never_above_the_coarse_one() {
         };
         let mut v0 = vec![];
         for s in [DpSettings::coarse(), DpSettings::fine()] {
+            let s = s.on_paper_loop().unwrap();
             let sol = DpSolution::solve(&s, &veh, &sc.lead, sc.end_time_s, start).unwrap();
             let v = sol.value_at_start_j.expect("feasible");
             // Exact grid: the value is the trajectory's energy (up to the frozen SOC).

@@ -18,6 +18,7 @@ use ecoshift_models::scenario::Scenario;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStatus, Strategy};
 use ecoshift_strategies::dp::{Dp, DpSettings, Terminal};
 use ecoshift_strategies::dp_mpc::{DpMpc, DpMpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 
 /// Constant-speed lead at `v`, ego at `v0` with gap `gap0`, for 60 s.
 fn constant_lead(v: f64, v0: f64, gap0: f64) -> Scenario {
@@ -94,24 +95,26 @@ fn matches_offline_dp_with_the_true_prediction() {
             let sc = constant_lead(v, v0, gap0);
             let gear0 = 1.min(veh.n_gears() - 1);
             // The same end condition as dp-mpc's node-end horizons: the nearest speed node.
-            let mut dp = Dp::new(DpSettings {
-                terminal: Terminal {
-                    speed_tol_m_s: Some(0.1 + 1e-9),
-                    max_excess_gap_m: None,
-                },
-                ..DpSettings::coarse()
-            })
-            .unwrap();
+            let mut dp = Dp::new(
+                (DpSettings {
+                    terminal: Terminal {
+                        speed_tol_m_s: Some(0.1 + 1e-9),
+                        max_excess_gap_m: None,
+                    },
+                    ..DpSettings::coarse()
+                })
+                .on_paper_loop()
+                .unwrap(),
+            );
             let r_dp = dp_support::closed_loop(&sc, &veh, &mut dp, gear0, 5.0, 1.5);
             for (label, settings, tol) in cases {
-                let mut mpc = DpMpc::new(settings()).unwrap();
+                let mut mpc = DpMpc::new(settings().on_paper_loop().unwrap()).unwrap();
                 let r = closed_loop_with(
                     &sc,
                     &veh,
                     &mut mpc,
                     gear0,
-                    5.0,
-                    1.5,
+                    ecoshift_models::grid::SpacingLimits::PAPER,
                     &true_prediction,
                     &mut |_: &Plan| {},
                 );
@@ -161,7 +164,7 @@ fn plans_from_the_prediction_only() {
     let ego = ego_at(&sc, 1, &veh);
     let truth = true_prediction(&sc, 0.0);
     let lie = lying_prediction(&sc, 0.0);
-    let mut mpc = DpMpc::new(DpMpcSettings::default()).unwrap();
+    let mut mpc = DpMpc::new(DpMpcSettings::default().on_paper_loop().unwrap()).unwrap();
     assert!(!mpc.needs_oracle());
     let honest = mpc.plan(&input(ego, &truth, &veh));
     let lied = mpc.plan(&input(ego, &lie, &veh));
@@ -188,8 +191,16 @@ fn plans_from_the_prediction_only() {
     assert_eq!(with_oracle.gear, honest.gear);
     // And in closed loop the liar drives differently (further back, less energy).
     let run = |p: &dyn Fn(&Scenario, f64) -> LeadPrediction| {
-        let mut m = DpMpc::new(DpMpcSettings::default()).unwrap();
-        closed_loop_with(&sc, &veh, &mut m, 1, 5.0, 1.5, p, &mut |_: &Plan| {})
+        let mut m = DpMpc::new(DpMpcSettings::default().on_paper_loop().unwrap()).unwrap();
+        closed_loop_with(
+            &sc,
+            &veh,
+            &mut m,
+            1,
+            ecoshift_models::grid::SpacingLimits::PAPER,
+            p,
+            &mut |_: &Plan| {},
+        )
     };
     let a = run(&true_prediction);
     let b = run(&lying_prediction);
@@ -227,14 +238,14 @@ fn bad_settings_name_the_field() {
         (
             "horizon_s",
             DpMpcSettings {
-                horizon_s: 9.5,
+                horizon_s: Some(9.5),
                 ..Default::default()
             },
         ),
         (
             "plan_dt_s",
             DpMpcSettings {
-                plan_dt_s: 0.3,
+                plan_dt_s: Some(0.3),
                 ..Default::default()
             },
         ),
@@ -248,7 +259,7 @@ fn bad_settings_name_the_field() {
         (
             "d_min_m",
             DpMpcSettings {
-                d_min_m: -5.0,
+                d_min_m: Some(-5.0),
                 ..Default::default()
             },
         ),
@@ -261,18 +272,23 @@ fn bad_settings_name_the_field() {
         ),
     ];
     for (field, s) in cases {
-        let err = DpMpc::new(s).err().expect("bad settings must be rejected");
+        let err = s
+            .on_paper_loop()
+            .err()
+            .expect("bad settings must be rejected");
         let msg = err.to_string();
         println!("{msg}");
         assert!(
             msg.contains(&format!("`{field}`")),
             "error for {field} does not name it: {msg}"
         );
-        assert!(msg.starts_with("dp-mpc"), "{msg}");
     }
     for name in DpMpcSettings::PRESETS {
         let s = DpMpcSettings::preset(name).unwrap();
-        assert!(DpMpc::new(s).is_ok(), "preset {name}");
+        assert!(
+            DpMpc::new(s.on_paper_loop().unwrap()).is_ok(),
+            "preset {name}"
+        );
     }
     assert!(DpMpcSettings::preset("nope").is_none());
 }
@@ -302,7 +318,12 @@ fn plans_are_valid_and_a_short_closed_loop_is_safe() {
             }
         };
         for preset in ["default", "paper-fit"] {
-            let mut mpc = DpMpc::new(DpMpcSettings::preset(preset).unwrap()).unwrap();
+            let mut mpc = DpMpc::new(
+                (DpMpcSettings::preset(preset).unwrap())
+                    .on_paper_loop()
+                    .unwrap(),
+            )
+            .unwrap();
             let ng = veh.n_gears();
             let mut plans = 0;
             let r = closed_loop_with(
@@ -310,8 +331,7 @@ fn plans_are_valid_and_a_short_closed_loop_is_safe() {
                 &veh,
                 &mut mpc,
                 0,
-                5.0,
-                1.5,
+                ecoshift_models::grid::SpacingLimits::PAPER,
                 &constant_speed,
                 &mut |p: &Plan| {
                     plans += 1;

@@ -12,6 +12,7 @@ mod dp_support;
 use dp_support::{closed_loop, vehicle};
 use ecoshift_models::scenario::manifest::{discover, load_scenario};
 use ecoshift_strategies::dp::{Dp, DpSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use ecoshift_testkit::repo as root;
 use std::time::Instant;
 
@@ -49,8 +50,10 @@ fn dp_energy_on_committed_scenarios() {
                     "fine" => DpSettings::fine(),
                     _ => DpSettings::coarse(),
                 };
-                let (d_min, h_min) = (settings.d_min_m, settings.h_min_s);
-                let mut dp = Dp::new(settings).unwrap();
+                let settings = settings.on_paper_loop().unwrap();
+                let spacing = settings.grid().spacing;
+                let (d_min, h_min) = (spacing.d_min_m, spacing.h_min_s);
+                let mut dp = Dp::new(settings);
                 let t = Instant::now();
                 let r = closed_loop(&sc, &veh, &mut dp, 0, d_min, h_min);
                 let wall = t.elapsed().as_secs_f64();

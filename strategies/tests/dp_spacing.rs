@@ -7,6 +7,7 @@ mod dp_support;
 use dp_support::{closed_loop, scenario, vehicle};
 use ecoshift_models::strategy::SolveStatus;
 use ecoshift_strategies::dp::{Dp, DpSettings};
+use ecoshift_strategies::settings::StrategySettings;
 
 /// Accelerate, cruise, brake hard to a stop, wait, go again.
 fn stop_and_go(t: f64) -> f64 {
@@ -25,7 +26,7 @@ fn replay_never_violates_the_lower_spacing_bound() {
     for name in ["three-speed", "single-speed"] {
         let veh = vehicle(name);
         let sc = scenario(80.0, stop_and_go, 0.0, 8.0);
-        let mut dp = Dp::new(DpSettings::coarse()).unwrap();
+        let mut dp = Dp::new(DpSettings::coarse().on_paper_loop().unwrap());
         let r = closed_loop(&sc, &veh, &mut dp, 0, 5.0, 1.5);
         let sol = dp.solution().unwrap();
         println!(
@@ -60,7 +61,7 @@ fn a_start_inside_the_bound_is_recovered_at_the_recovery_rate() {
     let sc = scenario(40.0, |_| 12.0, 12.0, 20.0);
     let settings = DpSettings::coarse();
     let rate = settings.recovery_rate_m_s;
-    let mut dp = Dp::new(settings).unwrap();
+    let mut dp = Dp::new(settings.on_paper_loop().unwrap());
     let r = closed_loop(&sc, &veh, &mut dp, 1, 5.0, 1.5);
     assert!(r.statuses.iter().all(|s| *s == SolveStatus::Optimal));
     let sol = dp.solution().unwrap();

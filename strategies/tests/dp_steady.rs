@@ -8,6 +8,7 @@ use dp_support::{best_cruise, closed_loop, scenario, vehicle};
 use ecoshift_models::motor::MotorMap;
 use ecoshift_models::strategy::SolveStatus;
 use ecoshift_strategies::dp::{Dp, DpSettings, Terminal};
+use ecoshift_strategies::settings::StrategySettings;
 
 const T: f64 = 60.0;
 const S0: f64 = 5.0; // start excess gap over d_min + h_min v [m]
@@ -24,7 +25,7 @@ fn never_worse_than_the_best_steady_cruise() {
         for (v, tol) in [(8.0, 1e-6), (15.0, 1e-6), (21.0, 1e-6), (13.37, 1e-2)] {
             let sc = steady_start(v);
             let (cruise, g) = best_cruise(&veh, v, T);
-            let mut dp = Dp::new(DpSettings::coarse()).unwrap();
+            let mut dp = Dp::new(DpSettings::coarse().on_paper_loop().unwrap());
             let r = closed_loop(&sc, &veh, &mut dp, g, 5.0, 1.5);
             assert!(r.statuses.iter().all(|s| *s == SolveStatus::Optimal));
             let predicted = dp.solution().unwrap().predicted_energy_j;
@@ -65,7 +66,7 @@ fn equals_steady_cruise_with_a_constant_efficiency_motor() {
                 },
                 ..DpSettings::coarse()
             };
-            let mut dp = Dp::new(settings).unwrap();
+            let mut dp = Dp::new(settings.on_paper_loop().unwrap());
             let r = closed_loop(&sc, &veh, &mut dp, g, 5.0, 1.5);
             assert!(r.statuses.iter().all(|s| *s == SolveStatus::Optimal));
             let rel = (r.energy_j - cruise) / cruise;

@@ -4,13 +4,13 @@
 //! never beat the exact MIQP (and constant-gear-only `enum` can never beat the
 //! full family). Plus a short closed loop and bad input.
 
-use ecoshift_models::plant::EgoState;
 use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::strategy::{PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::enumerate::{schedules, Enum, EnumSettings};
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::MpcSettings;
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::Path;
 
 fn vehicle(name: &str) -> Vehicle {
@@ -30,21 +30,7 @@ fn lead(gap: f64, v: f64) -> LeadPrediction {
 }
 
 fn input<'a>(veh: &'a Vehicle, lead: &'a LeadPrediction, v0: f64) -> PlanInput<'a> {
-    PlanInput {
-        ego: EgoState {
-            time_s: 0.0,
-            pos_m: 0.0,
-            speed_m_s: v0,
-            accel_m_s2: 0.0,
-            soc: 0.6,
-            gear: 0,
-        },
-        lead,
-        vehicle: veh,
-        signals: &[],
-        time_limit_s: 30.0,
-        oracle: None,
-    }
+    ecoshift_testkit::start_input(veh, lead, v0, 30.0)
 }
 
 fn solve(s: &mut dyn Strategy, i: &PlanInput<'_>) -> (SolveStatus, f64) {
@@ -63,8 +49,14 @@ fn single_gear_enum_equals_the_miqp() {
     for (gap, v, v0) in [(25.0, 12.0, 10.0), (15.0, 6.0, 9.0), (35.0, 15.0, 14.0)] {
         let l = lead(gap, v);
         let i = input(&veh, &l, v0);
-        let (se, oe) = solve(&mut Enum::new(EnumSettings::default()), &i);
-        let (sm, om) = solve(&mut Miqp::new(MpcSettings::default()), &i);
+        let (se, oe) = solve(
+            &mut Enum::new(EnumSettings::default().on_paper_loop().unwrap()),
+            &i,
+        );
+        let (sm, om) = solve(
+            &mut Miqp::new(MpcSettings::default().on_paper_loop().unwrap()),
+            &i,
+        );
         assert!(se.is_success() && sm.is_success(), "{se:?} {sm:?}");
         let tol = 2e-4 * om.abs().max(1.0);
         assert!((oe - om).abs() <= tol, "enum {oe} vs miqp {om}");
@@ -78,10 +70,10 @@ fn three_speed_enum_is_bounded_by_the_miqp() {
     let l = lead(25.0, 12.0);
     let i = input(&veh, &l, 10.0);
     let mpc = MpcSettings {
-        horizon_s: 4.0,
+        horizon_s: Some(4.0),
         ..Default::default()
     };
-    let mut miqp = Miqp::new(mpc.clone());
+    let mut miqp = Miqp::new(mpc.clone().on_paper_loop().unwrap());
     miqp.prepare(&i);
     let pm = miqp.plan(&i);
     let (sm, om, bound) = (
@@ -92,13 +84,19 @@ fn three_speed_enum_is_bounded_by_the_miqp() {
     eprintln!("miqp {sm:?} {om} bound {bound}");
     let es = |shift_steps: Vec<usize>, threads: usize| EnumSettings {
         mpc: mpc.clone(),
-        shift_steps,
+        shift_steps: Some(shift_steps),
         threads,
         ..Default::default()
     };
-    let (se, oe) = solve(&mut Enum::new(es(vec![0, 3, 6, 10, 15], 1)), &i);
-    let (sc, oc) = solve(&mut Enum::new(es(vec![], 1)), &i);
-    let (sp, op) = solve(&mut Enum::new(es(vec![0, 3, 6, 10, 15], 2)), &i);
+    let (se, oe) = solve(
+        &mut Enum::new(es(vec![0, 3, 6, 10, 15], 1).on_paper_loop().unwrap()),
+        &i,
+    );
+    let (sc, oc) = solve(&mut Enum::new(es(vec![], 1).on_paper_loop().unwrap()), &i);
+    let (sp, op) = solve(
+        &mut Enum::new(es(vec![0, 3, 6, 10, 15], 2).on_paper_loop().unwrap()),
+        &i,
+    );
     assert!(se.is_success() && sc.is_success() && sp.is_success());
     let tol = 2e-4 * om.abs().max(1.0);
     // The MIQP's proven bound is below every schedule's optimum.

@@ -6,13 +6,11 @@
 //! and 1e-6 relative for our B&B's integrality tolerances (see `agrees`).
 
 use ecoshift_strategies::bnb::{self, BnbSettings, BnbStatus, ClarabelBackend, ClarabelOptions};
-use ecoshift_strategies::export::{
-    export_files, our_result, read_instance, Instance, FORMAT_VERSION,
-};
+use ecoshift_strategies::export::{export_files, read_instance, Instance};
 use ecoshift_strategies::highs_oa::{self, OaOutcome, OaSettings, OaStatus};
-use ecoshift_strategies::milp::{Problem, SosKind, SosSet, VarKind};
-use ecoshift_strategies::mpc::solve::{solve_cycle, warm_starts};
-use ecoshift_strategies::mpc::{build, MpcSettings};
+use ecoshift_strategies::milp::{Problem, VarKind};
+use ecoshift_strategies::mpc::solve::solve_once;
+use ecoshift_strategies::mpc::MpcSettings;
 use ecoshift_testkit::{concave_pull, scenario, vehicle, Situation};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
@@ -87,28 +85,13 @@ fn gears_and_slack() -> Problem {
     let caps = [[-1.0, 0.3, 1.2], [0.5, -0.7, 2.0]];
     let mut xs = vec![];
     for (k, cap) in caps.iter().enumerate() {
-        let x = p.add_var(format!("x{k}"), -2.0, 2.0, VarKind::Continuous);
-        let g: Vec<usize> = (0..3)
-            .map(|i| p.add_var(format!("g{k}_{i}"), 0.0, 1.0, VarKind::Integer))
-            .collect();
-        p.add_row(
-            format!("sum{k}"),
-            g.iter().map(|&j| (j, 1.0)).collect(),
-            1.0,
-            1.0,
-        );
+        let (x, g) = ecoshift_testkit::add_gear_choice(&mut p, k);
         let mut r = vec![(x, 1.0)];
         r.extend(g.iter().zip(cap).map(|(&gi, &c)| (gi, -c)));
         p.add_row(format!("cap{k}"), r, f64::NEG_INFINITY, 0.0);
         for (i, &gi) in g.iter().enumerate() {
             p.c[gi] = 0.1 * i as f64;
         }
-        p.sets.push(SosSet {
-            name: format!("gear{k}"),
-            kind: SosKind::Sos1,
-            vars: g,
-            weights: vec![1.0, 2.0, 3.0],
-        });
         xs.push(x);
     }
     // want x0 + x1 near 3: slack s >= 3 - x0 - x1 with cost 5 s² (s unbounded above)
@@ -184,16 +167,19 @@ fn exported(scen: &str, vname: &str, t: f64, gap_m: f64) -> Instance {
     let sc = scenario(scen);
     let situation = Situation::behind_lead(&sc, t, gap_m, 1);
     let input = situation.input(&veh, 60.0);
-    let mut s = MpcSettings::builder().horizon_s(1.0).build().unwrap();
-    s.bnb.rel_gap = 1e-6;
-    let mp = build(&input, &s).unwrap();
-    let sol = solve_cycle(&mp, &veh, &s, 60.0, &warm_starts(&mp, &s, None));
-    let inst = Instance {
-        format_version: FORMAT_VERSION,
-        meta: BTreeMap::from([("scenario".into(), scen.into())]),
-        ours: Some(our_result(&sol.outcome)),
-        problem: mp.problem,
-    };
+    let mut bnb = MpcSettings::default().bnb;
+    bnb.rel_gap = 1e-6;
+    let s = MpcSettings::builder()
+        .horizon_s(1.0)
+        .bnb(bnb)
+        .build()
+        .unwrap();
+    let (mp, sol) = solve_once(&input, s.as_ref(), 60.0).unwrap();
+    let inst = Instance::solved(
+        BTreeMap::from([("scenario".into(), scen.into())]),
+        mp.problem,
+        &sol.outcome,
+    );
     let tmp = tempfile::Builder::new()
         .prefix("ecoshift-highs-")
         .tempdir()

@@ -6,37 +6,14 @@ use ecoshift_strategies::bnb::{
 };
 use ecoshift_strategies::milp::{Problem, SosKind, SosSet, VarKind};
 use ecoshift_strategies::qp::{QpBackendKind, QpOptions, TolerancePreset};
-use ecoshift_testkit::concave_pull;
+use ecoshift_testkit::{concave_pull, sos_choices};
 use proptest::prelude::*;
-
-/// Every way to satisfy every set (SOS1: one member; SOS2: one adjacent pair),
-/// as lists of members forced to zero.
-fn combos(p: &Problem) -> Vec<Vec<usize>> {
-    let mut out: Vec<Vec<usize>> = vec![vec![]];
-    for s in &p.sets {
-        let n = s.vars.len();
-        let keeps: Vec<Vec<usize>> = match s.kind {
-            SosKind::Sos1 => (0..n).map(|i| vec![i]).collect(),
-            SosKind::Sos2 => (0..n.saturating_sub(1)).map(|i| vec![i, i + 1]).collect(),
-        };
-        let mut next = vec![];
-        for base in &out {
-            for keep in &keeps {
-                let mut z = base.clone();
-                z.extend((0..n).filter(|i| !keep.contains(i)).map(|i| s.vars[i]));
-                next.push(z);
-            }
-        }
-        out = next;
-    }
-    out
-}
 
 /// Brute force: the best objective over all set choices (None if all infeasible).
 fn enumerate(p: &Problem) -> Option<f64> {
     let mut be = ClarabelBackend::new(p, ClarabelOptions::default()).unwrap();
     let mut best: Option<f64> = None;
-    for z in combos(p) {
+    for z in sos_choices(p) {
         let lb: Vec<f64> = p.vars.iter().map(|v| v.lb).collect();
         let mut ub: Vec<f64> = p.vars.iter().map(|v| v.ub).collect();
         for j in z {
@@ -82,16 +59,7 @@ fn random_problem(seed: &[f64], n_sets: usize) -> Problem {
     let mut next = move || it.next().unwrap();
     let mut xs = vec![];
     for k in 0..n_sets {
-        let x = p.add_var(format!("x{k}"), -2.0, 2.0, VarKind::Continuous);
-        let g: Vec<usize> = (0..3)
-            .map(|i| p.add_var(format!("g{k}_{i}"), 0.0, 1.0, VarKind::Integer))
-            .collect();
-        p.add_row(
-            format!("sum{k}"),
-            g.iter().map(|&j| (j, 1.0)).collect(),
-            1.0,
-            1.0,
-        );
+        let (x, g) = ecoshift_testkit::add_gear_choice(&mut p, k);
         // x <= 2 - 3 g_0 + ... (gear-dependent upper bound, a big-M style row)
         let mut r = vec![(x, 1.0)];
         for (i, &gi) in g.iter().enumerate() {
@@ -103,12 +71,6 @@ fn random_problem(seed: &[f64], n_sets: usize) -> Problem {
         }
         p.add_quad(x, x, 0.5 + next());
         p.c[x] = 2.0 * (next() - 0.5);
-        p.sets.push(SosSet {
-            name: format!("gear{k}"),
-            kind: SosKind::Sos1,
-            vars: g,
-            weights: vec![1.0, 2.0, 3.0],
-        });
         xs.push(x);
     }
     // SOS2 over s = Σ x_k on breakpoints -4..4, with a non-convex pull on q.

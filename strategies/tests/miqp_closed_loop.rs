@@ -6,13 +6,14 @@ use ecoshift_models::Vehicle;
 use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::testbed::closed_loop;
 use ecoshift_strategies::mpc::MpcSettings;
+use ecoshift_strategies::settings::StrategySettings;
 use ecoshift_testkit::{repo, scenario, vehicle};
 
 #[test]
 fn three_speed_follows_the_sumo_lead() {
     let veh = vehicle("three-speed");
     let sc = scenario("paper-sumo/run-01");
-    let mut s = Miqp::new(MpcSettings::default());
+    let mut s = Miqp::new(MpcSettings::default().on_paper_loop().unwrap());
     let r = closed_loop(&veh, &sc, &mut s, 20.0, 1.0);
     for c in &r.cycles {
         let st = &c.plan.stats;
@@ -57,7 +58,7 @@ fn paper_sumo_energy_and_counters() {
         std::env::var("MIQP_VEHICLES").unwrap_or_else(|_| "three-speed,single-speed".into());
     for vname in vehicles.split(',') {
         let veh = Vehicle::load(&repo().join(format!("vehicles/{vname}.toml"))).unwrap();
-        let mut m = Miqp::new(s.clone());
+        let mut m = Miqp::new(s.clone().on_paper_loop().unwrap());
         let dur = sc.end_time_s - sc.ego_start.time_s - 1.0;
         let r = closed_loop(&veh, &sc, &mut m, dur, tl);
         let mut counts = std::collections::BTreeMap::new();

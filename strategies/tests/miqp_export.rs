@@ -10,13 +10,12 @@
 use ecoshift_models::scenario::manifest::load_scenario;
 use ecoshift_models::strategy::PlanInput;
 use ecoshift_models::Vehicle;
-use ecoshift_strategies::export::{
-    export_files, our_result, read_instance, write_lp, write_mps, Instance, FORMAT_VERSION,
-};
+use ecoshift_strategies::export::{export_files, read_instance, write_lp, write_mps, Instance};
 use ecoshift_strategies::miqp::Miqp;
-use ecoshift_strategies::mpc::solve::{solve_cycle, warm_starts};
+use ecoshift_strategies::mpc::solve::solve_once;
 use ecoshift_strategies::mpc::testbed::closed_loop;
-use ecoshift_strategies::mpc::{build, MpcSettings};
+use ecoshift_strategies::mpc::MpcSettings;
+use ecoshift_strategies::settings::StrategySettings;
 use ecoshift_testkit::{repo, scenario, vehicle, Situation};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -28,14 +27,12 @@ fn small_instance() -> (Instance, Vehicle) {
     let situation = Situation::behind_lead(&sc, t, 25.0, 1);
     let input = situation.input(&veh, 10.0);
     let s = MpcSettings::builder().horizon_s(1.0).build().unwrap();
-    let mp = build(&input, &s).unwrap();
-    let sol = solve_cycle(&mp, &veh, &s, 10.0, &warm_starts(&mp, &s, None));
-    let inst = Instance {
-        format_version: FORMAT_VERSION,
-        meta: BTreeMap::from([("scenario".into(), "cycles/udds".into())]),
-        ours: Some(our_result(&sol.outcome)),
-        problem: mp.problem,
-    };
+    let (mp, sol) = solve_once(&input, s.as_ref(), 10.0).unwrap();
+    let inst = Instance::solved(
+        BTreeMap::from([("scenario".into(), "cycles/udds".into())]),
+        mp.problem,
+        &sol.outcome,
+    );
     (inst, veh)
 }
 
@@ -103,8 +100,13 @@ fn export_crosscheck_set() {
     let out =
         std::env::var("ECOSHIFT_EXPORT_DIR").unwrap_or_else(|_| "/tmp/ecoshift-xcheck".into());
     let out = PathBuf::from(out);
-    let mut s = MpcSettings::builder().horizon_s(1.0).build().unwrap();
+    let mut s = MpcSettings::builder()
+        .horizon_s(1.0)
+        .build()
+        .unwrap()
+        .into_settings();
     s.bnb.rel_gap = 1e-6;
+    let s = s.on_paper_loop().unwrap();
     let mut count = 0;
     for scen in [
         "paper-sumo/run-01",
@@ -117,7 +119,7 @@ fn export_crosscheck_set() {
             let sc =
                 load_scenario(&repo().join(format!("scenarios/{scen}/manifest.toml"))).unwrap();
             // States from the paper's 10 s MPC in closed loop; instances with 1 s.
-            let mut m = Miqp::new(MpcSettings::default());
+            let mut m = Miqp::new(MpcSettings::default().on_paper_loop().unwrap());
             let r = closed_loop(&veh, &sc, &mut m, 60.0, 1.0);
             for (i, c) in r.cycles.iter().enumerate().filter(|(i, _)| i % 5 == 2) {
                 let input = PlanInput {
@@ -128,11 +130,9 @@ fn export_crosscheck_set() {
                     time_limit_s: 60.0,
                     oracle: None,
                 };
-                let mp = build(&input, &s).unwrap();
-                let sol = solve_cycle(&mp, &veh, &s, 60.0, &warm_starts(&mp, &s, None));
-                let inst = Instance {
-                    format_version: FORMAT_VERSION,
-                    meta: BTreeMap::from([
+                let (mp, sol) = solve_once(&input, s.as_ref(), 60.0).unwrap();
+                let inst = Instance::solved(
+                    BTreeMap::from([
                         ("scenario".into(), scen.into()),
                         ("vehicle".into(), vname.into()),
                         ("cycle".into(), i.into()),
@@ -140,9 +140,9 @@ fn export_crosscheck_set() {
                         ("speed_m_s".into(), c.ego.speed_m_s.into()),
                         ("formulation".into(), s.formulation.label().into()),
                     ]),
-                    ours: Some(our_result(&sol.outcome)),
-                    problem: mp.problem,
-                };
+                    mp.problem,
+                    &sol.outcome,
+                );
                 let stem = format!("{}-{vname}-c{i:03}", scen.replace('/', "-"));
                 export_files(&out, &stem, &inst).unwrap();
                 eprintln!(

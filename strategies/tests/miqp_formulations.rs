@@ -11,8 +11,8 @@ use ecoshift_models::recorded::read_dir;
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::bnb::BnbStatus;
 use ecoshift_strategies::mpc::settings::{CutoffForm, Formulation, McCormickForm};
-use ecoshift_strategies::mpc::solve::{solve_cycle, warm_starts};
-use ecoshift_strategies::mpc::{build, MpcSettings};
+use ecoshift_strategies::mpc::solve::solve_once;
+use ecoshift_strategies::mpc::MpcSettings;
 use ecoshift_testkit::repo;
 
 /// Proven optimum of one recorded cycle over `horizon_s` under `f`.
@@ -21,14 +21,15 @@ fn optimum(id: &str, vehicle: &str, f: Formulation, horizon_s: f64) -> f64 {
     let set = read_dir(&repo().join("benches/instances")).unwrap();
     let rec = set.iter().find(|r| r.id == id).unwrap();
     let input = rec.plan_input(&veh);
-    let mut s = MpcSettings::builder()
+    let mut bnb = MpcSettings::default().bnb;
+    bnb.rel_gap = 1e-7;
+    let s = MpcSettings::builder()
         .horizon_s(horizon_s)
         .formulation(f)
+        .bnb(bnb)
         .build()
         .unwrap();
-    s.bnb.rel_gap = 1e-7;
-    let mp = build(&input, &s).unwrap();
-    let sol = solve_cycle(&mp, &veh, &s, 120.0, &warm_starts(&mp, &s, None));
+    let (_mp, sol) = solve_once(&input, s.as_ref(), 120.0).unwrap();
     assert!(
         matches!(
             sol.outcome.status,

@@ -6,10 +6,10 @@ use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::strategy::{PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::bnb::{ClarabelBackend, ClarabelOptions, RelaxStatus, RelaxationBackend};
-use ecoshift_strategies::milp::{Problem, SosKind};
 use ecoshift_strategies::miqp::Miqp;
-use ecoshift_strategies::mpc::solve::{solve_cycle, warm_starts};
+use ecoshift_strategies::mpc::solve::{solve_cycle, solve_once};
 use ecoshift_strategies::mpc::{build, BigMRule, GearForm, MpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::path::{Path, PathBuf};
 
 fn vehicle(name: &str) -> Vehicle {
@@ -50,37 +50,15 @@ fn input<'a>(e: EgoState, l: &'a LeadPrediction, veh: &'a Vehicle, tl: f64) -> P
     }
 }
 
-fn combos(p: &Problem) -> Vec<Vec<usize>> {
-    let mut out: Vec<Vec<usize>> = vec![vec![]];
-    for s in &p.sets {
-        let n = s.vars.len();
-        let keeps: Vec<Vec<usize>> = match s.kind {
-            SosKind::Sos1 => (0..n).map(|i| vec![i]).collect(),
-            SosKind::Sos2 => (0..n - 1).map(|i| vec![i, i + 1]).collect(),
-        };
-        out = out
-            .iter()
-            .flat_map(|base| {
-                keeps.iter().map(move |keep| {
-                    let mut z = base.clone();
-                    z.extend((0..n).filter(|i| !keep.contains(i)).map(|i| s.vars[i]));
-                    z
-                })
-            })
-            .collect();
-    }
-    out
-}
-
 #[test]
 fn short_horizon_optimum_matches_enumeration() {
     let veh = vehicle("three-speed.toml");
     let l = lead(3.0, 140.0, 11.0, 20);
     let s = MpcSettings::builder().horizon_s(0.6).build().unwrap();
     let inp = input(ego(10.5, 0.3, 1), &l, &veh, 30.0);
-    let mp = build(&inp, &s).unwrap();
+    let mp = build(&inp, s.as_ref()).unwrap();
     let p = &mp.problem;
-    let all = combos(p);
+    let all = ecoshift_testkit::sos_choices(p);
     assert!(
         all.len() >= 27,
         "expected the 27 gear schedules at least, got {}",
@@ -105,12 +83,12 @@ fn short_horizon_optimum_matches_enumeration() {
         (GearForm::BigM, BigMRule::Paper),
         (GearForm::Hull, BigMRule::Tight),
     ] {
-        let mut s2 = s.clone();
+        let mut s2 = s.settings().clone();
         s2.bnb.rel_gap = 1e-7;
         s2.formulation.gear = gear;
         s2.formulation.big_m = big_m;
-        let mp = build(&inp, &s2).unwrap();
-        let sol = solve_cycle(&mp, &veh, &s2, 30.0, &warm_starts(&mp, &s2, None));
+        let s2 = s2.on_paper_loop().unwrap();
+        let (_mp, sol) = solve_once(&inp, s2.as_ref(), 30.0).unwrap();
         let f = sol.outcome.objective.expect("an incumbent");
         eprintln!(
             "{}: enumerated {} combinations: best {best}; bnb {f} ({:?}, {} nodes)",
@@ -133,8 +111,7 @@ fn gear_binaries_end_integral_and_sets_hold() {
     let l = lead(3.0, 130.0, 8.0, 100);
     let s = MpcSettings::builder().horizon_s(2.0).build().unwrap();
     let inp = input(ego(9.0, -0.2, 0), &l, &veh, 30.0);
-    let mp = build(&inp, &s).unwrap();
-    let sol = solve_cycle(&mp, &veh, &s, 30.0, &warm_starts(&mp, &s, None));
+    let (mp, sol) = solve_once(&inp, s.as_ref(), 30.0).unwrap();
     let x = sol.outcome.x.expect("an incumbent");
     for gs in &mp.layout.g {
         let vals: Vec<f64> = gs.iter().map(|&j| x[j]).collect();
@@ -158,7 +135,7 @@ fn lead_stopped_two_metres_ahead() {
     let veh = vehicle("three-speed.toml");
     let l = lead(3.0, 102.0, 0.0, 100);
     // Paper settings: the slacks keep it feasible, and the violation is reported.
-    let mut m = Miqp::new(MpcSettings::default());
+    let mut m = Miqp::new(MpcSettings::default().on_paper_loop().unwrap());
     let inp = input(ego(0.0, 0.0, 0), &l, &veh, 20.0);
     let plan = m.plan(&inp);
     assert!(plan.status.is_success(), "{:?}", plan.status);
@@ -227,12 +204,12 @@ fn polish_picks_the_cheapest_admissible_gear_per_step() {
         let l = lead(3.0, 130.0, v, 100);
         let s = MpcSettings::builder().horizon_s(2.0).build().unwrap();
         let inp = input(ego(v, a, start), &l, &veh, 30.0);
-        let mp = build(&inp, &s).unwrap();
+        let mp = build(&inp, s.as_ref()).unwrap();
         let lay = &mp.layout;
         let x = solve_cycle(
             &mp,
             &veh,
-            &s,
+            s.as_ref(),
             30.0,
             &[lay.gear_restriction(&vec![start; lay.n])],
         )
@@ -277,8 +254,8 @@ fn miqp_plan_is_never_worse_than_its_dp_seed() {
     let mut s = MpcSettings::default();
     s.bnb.max_nodes = 0;
     let inp = input(ego(9.0, 0.2, 0), &l, &veh, 60.0);
-    let mp = build(&inp, &s).unwrap();
-    let mut seed = ScheduleSeed::dp_mpc(&s).unwrap();
+    let mp = build(&inp, s.clone().on_paper_loop().unwrap().as_ref()).unwrap();
+    let mut seed = ScheduleSeed::dp_mpc(s.clone().on_paper_loop().unwrap().as_ref()).unwrap();
     seed.prepare(&inp);
     let schedule = seed.schedule(&inp, mp.layout.n).expect("a DP schedule");
     let mut be = ClarabelBackend::new(&mp.problem, s.clarabel).unwrap();
@@ -291,7 +268,7 @@ fn miqp_plan_is_never_worse_than_its_dp_seed() {
         &[mp.layout.gear_restriction(&schedule)],
     );
     let f_dp = dp_only.objective.expect("the DP schedule dives to a plan");
-    let mut m = Miqp::new(s);
+    let mut m = Miqp::new(s.on_paper_loop().unwrap());
     m.prepare(&inp);
     let plan = m.plan(&inp);
     let f = plan.stats.objective.expect("a plan with an objective");

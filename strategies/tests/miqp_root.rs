@@ -3,6 +3,7 @@
 
 use ecoshift_strategies::bnb::{ClarabelBackend, ClarabelOptions, RelaxStatus, RelaxationBackend};
 use ecoshift_strategies::mpc::{build, MpcSettings};
+use ecoshift_strategies::settings::{paper_defaults, StrategySettings};
 use ecoshift_testkit::{scenario, vehicle, Situation};
 
 #[test]
@@ -12,7 +13,7 @@ fn root_relaxation_is_feasible_at_cruise() {
     let t = 20.0;
     let situation = Situation::behind_lead(&sc, t, 30.0, 1);
     let input = situation.input(&veh, 1.0);
-    let mp = build(&input, &MpcSettings::default()).unwrap();
+    let mp = build(&input, paper_defaults::<MpcSettings>().as_ref()).unwrap();
     let p = &mp.problem;
     let lb: Vec<f64> = p.vars.iter().map(|v| v.lb).collect();
     let ub: Vec<f64> = p.vars.iter().map(|v| v.ub).collect();
@@ -72,8 +73,14 @@ fn work_counters_by_option() {
                 s.formulation.mccormick = mc;
                 s.clarabel.fix_widen = widen;
                 s.bnb.max_nodes = 20;
-                let mp = build(&input, &s).unwrap();
-                let sol = solve_cycle(&mp, &veh, &s, f64::INFINITY, &warm_starts(&mp, &s, None));
+                let mp = build(&input, s.clone().on_paper_loop().unwrap().as_ref()).unwrap();
+                let sol = solve_cycle(
+                    &mp,
+                    &veh,
+                    s.clone().on_paper_loop().unwrap().as_ref(),
+                    f64::INFINITY,
+                    &warm_starts(&mp, s.clone().on_paper_loop().unwrap().as_ref(), None),
+                );
                 let o = &sol.outcome;
                 eprintln!(
                     "{} widen {widen:e}: {:?} nodes {} relax {} iters {} ({:.1}/relax) failed {} obj {:?} gap {:?} mc_max {:?}",

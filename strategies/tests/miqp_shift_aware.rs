@@ -22,6 +22,7 @@ use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::shifting::{add_shift_rows, count_shifts};
 use ecoshift_strategies::mpc::solve::relaxation_backend;
 use ecoshift_strategies::mpc::{build, MpcSettings, ShiftContext, ShiftSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use ecoshift_testkit::{repo, vehicle};
 
 fn three_speed() -> Vehicle {
@@ -99,25 +100,31 @@ fn from_gear_0(since: Option<f64>) -> ShiftContext {
 #[test]
 fn indicators_price_exactly_the_changes_of_a_fixed_schedule() {
     let veh = three_speed();
-    let s = MpcSettings::default();
+    let s = MpcSettings::default().on_paper_loop().unwrap();
     // Two changes from engaged gear 1: to 2 at step 10, to 3 at step 30.
-    let sched: Vec<usize> = (0..s.steps())
+    let sched: Vec<usize> = (0..s.grid().steps())
         .map(|k| usize::from(k >= 10) + usize::from(k >= 30))
         .collect();
     assert_eq!(count_shifts(0, &sched), 2);
     let mut checked = 0;
     for rec in instances().iter().filter(|r| r.ego.gear == 0) {
-        let base = build(&rec.plan_input(&veh), &s).unwrap();
+        let base = build(&rec.plan_input(&veh), s.as_ref()).unwrap();
         let r0 = fixed_relaxation(&base, &sched, &s);
         assert_eq!(r0.status, bnb::RelaxStatus::Solved, "{}", rec.id);
         // Indicators without cost (a dwell of one step restricts nothing).
         let mut free = base.clone();
         let no_cost = ShiftSettings {
             penalty_j: 0.0,
-            min_dwell_s: s.dt_s,
+            min_dwell_s: s.grid().dt_s(),
         };
-        let ind = add_shift_rows(&mut free, &no_cost, s.w1, s.dt_s, from_gear_0(None));
-        assert_eq!(ind.len(), s.steps());
+        let ind = add_shift_rows(
+            &mut free,
+            &no_cost,
+            s.w1,
+            s.grid().dt_s(),
+            from_gear_0(None),
+        );
+        assert_eq!(ind.len(), s.grid().steps());
         let r1 = fixed_relaxation(&free, &sched, &s);
         // 5 kJ per change.
         let mut priced = base.clone();
@@ -125,7 +132,7 @@ fn indicators_price_exactly_the_changes_of_a_fixed_schedule() {
             penalty_j: 5000.0,
             min_dwell_s: 0.0,
         };
-        let ind = add_shift_rows(&mut priced, &gc, s.w1, s.dt_s, from_gear_0(None));
+        let ind = add_shift_rows(&mut priced, &gc, s.w1, s.grid().dt_s(), from_gear_0(None));
         let r2 = fixed_relaxation(&priced, &sched, &s);
         let tol = 1e-5 * r0.objective.abs().max(1.0);
         assert!(
@@ -170,12 +177,20 @@ fn a_large_penalty_keeps_the_engaged_gear() {
     for rec in instances() {
         let g = rec.ego.gear;
         let free = plan(
-            &mut Miqp::new(settings(3, ShiftSettings::default())),
+            &mut Miqp::new(
+                (settings(3, ShiftSettings::default()))
+                    .on_paper_loop()
+                    .unwrap(),
+            ),
             &rec,
             &veh,
         );
         free_shifted += usize::from(count_shifts(g, &free.gear) > 0);
-        let p = plan(&mut Miqp::new(settings(3, big)), &rec, &veh);
+        let p = plan(
+            &mut Miqp::new(settings(3, big).on_paper_loop().unwrap()),
+            &rec,
+            &veh,
+        );
         assert!(
             p.gear.iter().all(|&x| x == g),
             "{}: miqp {:?}",
@@ -184,7 +199,7 @@ fn a_large_penalty_keeps_the_engaged_gear() {
         );
         let mut es = EnumSettings::default();
         es.mpc = settings(3, big);
-        let p = plan(&mut Enum::new(es), &rec, &veh);
+        let p = plan(&mut Enum::new(es.on_paper_loop().unwrap()), &rec, &veh);
         assert!(
             p.gear.iter().all(|&x| x == g),
             "{}: enum {:?}",
@@ -201,14 +216,14 @@ fn a_large_penalty_keeps_the_engaged_gear() {
 #[test]
 fn a_dwell_forbids_closer_changes() {
     let veh = three_speed();
-    let s = MpcSettings::default();
+    let s = MpcSettings::default().on_paper_loop().unwrap();
     let dwell = ShiftSettings {
         penalty_j: 0.0,
         min_dwell_s: 1.0,
     };
-    let d = dwell.dwell_steps(s.dt_s);
+    let d = dwell.dwell_steps(s.grid().dt_s());
     assert_eq!(d, 5);
-    let n = s.steps();
+    let n = s.grid().steps();
     // From gear 1: to gear 2 at step `a`, back to gear 1 at step `b`.
     let two = |a: usize, b: usize| -> Vec<usize> {
         (0..n).map(|k| usize::from(k >= a && k < b)).collect()
@@ -226,22 +241,32 @@ fn a_dwell_forbids_closer_changes() {
         r.status == bnb::RelaxStatus::Solved
     };
     for rec in instances().iter().filter(|r| r.ego.gear == 0).take(3) {
-        let base = build(&rec.plan_input(&veh), &s).unwrap();
+        let base = build(&rec.plan_input(&veh), s.as_ref()).unwrap();
         assert!(feasible(&base, &two(10, 12)), "{}: no dwell", rec.id);
         let mut mp = base.clone();
-        add_shift_rows(&mut mp, &dwell, s.w1, s.dt_s, from_gear_0(None));
+        add_shift_rows(&mut mp, &dwell, s.w1, s.grid().dt_s(), from_gear_0(None));
         assert!(!feasible(&mp, &two(10, 12)), "{}: 2 steps apart", rec.id);
         assert!(!feasible(&mp, &two(10, 14)), "{}: 4 steps apart", rec.id);
         assert!(feasible(&mp, &two(10, 15)), "{}: 5 steps apart", rec.id);
         // A change 0.4 s before the cycle: none before step 3 (0.6 s in).
         let mut mp = base.clone();
-        add_shift_rows(&mut mp, &dwell, s.w1, s.dt_s, from_gear_0(Some(0.4)));
+        add_shift_rows(
+            &mut mp,
+            &dwell,
+            s.w1,
+            s.grid().dt_s(),
+            from_gear_0(Some(0.4)),
+        );
         assert!(!feasible(&mp, &two(2, n)), "{}: 0.8 s after", rec.id);
         assert!(feasible(&mp, &two(3, n)), "{}: 1.0 s after", rec.id);
     }
     // And no miqp plan under the dwell has closer changes.
     for rec in instances() {
-        let p = plan(&mut Miqp::new(settings(3, dwell)), &rec, &veh);
+        let p = plan(
+            &mut Miqp::new(settings(3, dwell).on_paper_loop().unwrap()),
+            &rec,
+            &veh,
+        );
         if let Some(c) = closest_changes(rec.ego.gear, &p.gear) {
             assert!(c >= d, "{}: changes {c} steps apart: {:?}", rec.id, p.gear);
         }
@@ -257,11 +282,19 @@ fn explicit_zeros_are_todays_miqp() {
     };
     for rec in instances().iter().take(3) {
         let a = plan(
-            &mut Miqp::new(settings(3, ShiftSettings::default())),
+            &mut Miqp::new(
+                (settings(3, ShiftSettings::default()))
+                    .on_paper_loop()
+                    .unwrap(),
+            ),
             rec,
             &veh,
         );
-        let b = plan(&mut Miqp::new(settings(3, zero)), rec, &veh);
+        let b = plan(
+            &mut Miqp::new(settings(3, zero).on_paper_loop().unwrap()),
+            rec,
+            &veh,
+        );
         assert_eq!(a.gear, b.gear, "{}", rec.id);
         assert_eq!(a.accel_m_s2, b.accel_m_s2, "{}", rec.id);
         assert_eq!(a.stats.objective, b.stats.objective, "{}", rec.id);
@@ -287,7 +320,7 @@ fn bad_shift_settings_name_the_field() {
         ),
     ] {
         let e = MpcSettings::builder().gear_change(gc).build().unwrap_err();
-        assert!(e.contains(field), "{e}");
+        assert!(e.to_string().contains(field), "{e}");
     }
     let mut n = ecoshift_strategies::nmpc::NmpcSettings::default();
     n.mpc.gear_change.penalty_j = 100.0;

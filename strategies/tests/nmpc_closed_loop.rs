@@ -4,13 +4,13 @@
 //! status, not a panic. Per-cycle times and iterations are printed (measurement
 //! only; speed is checked by benchmarks, not here).
 
-use ecoshift_models::plant::EgoState;
 use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::scenario::{Scenario, Trajectory};
 use ecoshift_models::strategy::{PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use ecoshift_strategies::mpc::testbed::closed_loop;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
+use ecoshift_strategies::settings::StrategySettings;
 use std::collections::BTreeMap;
 
 use ecoshift_testkit::vehicle;
@@ -58,7 +58,7 @@ fn nmpc_follows_a_constant_speed_lead_without_collision() {
     for vname in ["single-speed", "three-speed"] {
         let veh = vehicle(vname);
         let sc = constant_lead(40.0, 12.0, 8.0, 20.0);
-        let mut s = Nmpc::new(NmpcSettings::default());
+        let mut s = Nmpc::new(NmpcSettings::default().on_paper_loop().unwrap());
         let r = closed_loop(&veh, &sc, &mut s, 25.0, 5.0);
         let counts = report(vname, &r);
         assert!(
@@ -84,7 +84,7 @@ fn nmpc_follows_a_constant_speed_lead_without_collision() {
 fn relaxed_nmpc_follows_without_collision() {
     let veh = vehicle("three-speed");
     let sc = constant_lead(30.0, 12.0, 8.0, 20.0);
-    let mut s = RelaxedNmpc::new(RelaxedNmpcSettings::default());
+    let mut s = RelaxedNmpc::new(RelaxedNmpcSettings::default().on_paper_loop().unwrap());
     let r = closed_loop(&veh, &sc, &mut s, 15.0, 5.0);
     let counts = report("relaxed", &r);
     assert!(r.min_gap_m > 0.0, "collision, min gap {}", r.min_gap_m);
@@ -110,7 +110,9 @@ fn nan_prediction_gives_a_status_not_a_panic() {
     lead.pos_m[7] = f64::NAN;
     let input = start_input(&lead, &veh);
     let mut a: Box<dyn Strategy> = Box::new(Nmpc::default());
-    let mut b: Box<dyn Strategy> = Box::new(RelaxedNmpc::new(Default::default()));
+    let mut b: Box<dyn Strategy> = Box::new(RelaxedNmpc::new(
+        ecoshift_strategies::settings::paper_defaults(),
+    ));
     for s in [&mut a, &mut b] {
         s.prepare(&input);
         let p = s.plan(&input);
@@ -129,7 +131,7 @@ fn non_convergence_is_a_status_and_the_loop_goes_on() {
     let sc = constant_lead(8.0, 10.0, 12.0, 25.0);
     let mut s = NmpcSettings::default();
     s.sqp.max_iter = 1;
-    let mut nmpc = Nmpc::new(s);
+    let mut nmpc = Nmpc::new(s.on_paper_loop().unwrap());
     let r = closed_loop(&veh, &sc, &mut nmpc, 8.0, 1.0);
     let counts = report("nmpc max_iter=1", &r);
     assert!(counts.contains_key("not-converged"), "{counts:?}");
@@ -145,17 +147,12 @@ fn non_convergence_is_a_status_and_the_loop_goes_on() {
 #[test]
 fn infeasible_start_is_a_status() {
     let veh = vehicle("single-speed");
-    let lead = LeadPrediction {
-        t0_s: 0.0,
-        dt_s: 0.2,
-        pos_m: vec![2.0; 51],
-        speed_m_s: vec![0.0; 51],
-        sigma_pos_m: vec![0.0; 51],
-        source: "test".into(),
-    };
+    let lead = LeadPrediction::held(0.0, 0.2, 51, 2.0, 0.0, "test");
     let input = start_input(&lead, &veh);
     let mut a: Box<dyn Strategy> = Box::new(Nmpc::default());
-    let mut b: Box<dyn Strategy> = Box::new(RelaxedNmpc::new(RelaxedNmpcSettings::default()));
+    let mut b: Box<dyn Strategy> = Box::new(RelaxedNmpc::new(
+        RelaxedNmpcSettings::default().on_paper_loop().unwrap(),
+    ));
     for s in [&mut a, &mut b] {
         s.prepare(&input);
         let p = s.plan(&input);
@@ -177,19 +174,5 @@ fn infeasible_start_is_a_status() {
 
 /// The plan input at t = 0 with the ego at 0 m, 10 m/s, no signals, 1 s budget.
 fn start_input<'a>(lead: &'a LeadPrediction, veh: &'a Vehicle) -> PlanInput<'a> {
-    PlanInput {
-        ego: EgoState {
-            time_s: 0.0,
-            pos_m: 0.0,
-            speed_m_s: 10.0,
-            accel_m_s2: 0.0,
-            soc: 0.6,
-            gear: 0,
-        },
-        lead,
-        vehicle: veh,
-        signals: &[],
-        time_limit_s: 1.0,
-        oracle: None,
-    }
+    ecoshift_testkit::start_input(veh, lead, 10.0, 1.0)
 }

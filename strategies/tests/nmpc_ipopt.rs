@@ -92,46 +92,7 @@ mod with_ipopt {
         }
     }
 
-    /// min (x−2)² + (y−2)²  s.t. x² + y² ≤ r (r = 1: optimum (1/√2, 1/√2);
-    /// r < 0: infeasible). `poison` makes the constraint NaN or panic.
-    struct Circle {
-        r: f64,
-        poison: Option<&'static str>,
-    }
-    impl Nlp for Circle {
-        fn n(&self) -> usize {
-            2
-        }
-        fn m(&self) -> usize {
-            1
-        }
-        fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-            (vec![-10.0; 2], vec![10.0; 2])
-        }
-        fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-            (vec![-INF], vec![self.r])
-        }
-        fn objective(&self) -> (&[(usize, usize, f64)], &[f64], f64) {
-            (&[(0, 0, 2.0), (1, 1, 2.0)], &[-4.0, -4.0], 8.0)
-        }
-        fn eval(&self, x: &[f64], c: &mut [f64], jac: &mut Vec<(usize, usize, f64)>) {
-            c[0] = x[0] * x[0] + x[1] * x[1];
-            match self.poison {
-                Some("nan") => c[0] = f64::NAN,
-                Some("panic") => panic!("injected"),
-                _ => {}
-            }
-            jac.push((0, 0, 2.0 * x[0]));
-            jac.push((0, 1, 2.0 * x[1]));
-        }
-        fn hessian(&self, _x: &[f64], y: &[f64], h: &mut Vec<(usize, usize, f64)>) {
-            h.push((0, 0, 2.0 * y[0]));
-            h.push((1, 1, 2.0 * y[0]));
-        }
-        fn jacobian_structure(&self, _x: &[f64]) -> Vec<(usize, usize)> {
-            vec![(0, 0), (0, 1)]
-        }
-    }
+    use ecoshift_testkit::Circle;
 
     fn set() -> IpoptSettings {
         IpoptSettings::default()

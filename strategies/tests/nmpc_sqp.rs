@@ -4,35 +4,7 @@
 
 use ecoshift_strategies::nmpc::sqp::{solve, Nlp, SqpSettings, SqpStatus};
 use ecoshift_strategies::qp::QpBackendKind;
-
-/// min (x−2)² + (y−2)²  s.t. x² + y² ≤ 1: optimum (1/√2, 1/√2).
-struct Circle;
-impl Nlp for Circle {
-    fn n(&self) -> usize {
-        2
-    }
-    fn m(&self) -> usize {
-        1
-    }
-    fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        (vec![-10.0; 2], vec![10.0; 2])
-    }
-    fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        (vec![f64::NEG_INFINITY], vec![1.0])
-    }
-    fn objective(&self) -> (&[(usize, usize, f64)], &[f64], f64) {
-        (&[(0, 0, 2.0), (1, 1, 2.0)], &[-4.0, -4.0], 8.0)
-    }
-    fn eval(&self, x: &[f64], c: &mut [f64], jac: &mut Vec<(usize, usize, f64)>) {
-        c[0] = x[0] * x[0] + x[1] * x[1];
-        jac.push((0, 0, 2.0 * x[0]));
-        jac.push((0, 1, 2.0 * x[1]));
-    }
-    fn hessian(&self, _x: &[f64], y: &[f64], h: &mut Vec<(usize, usize, f64)>) {
-        h.push((0, 0, 2.0 * y[0]));
-        h.push((1, 1, 2.0 * y[0]));
-    }
-}
+use ecoshift_testkit::Circle;
 
 /// min x + y  s.t. x·y ≥ 1, 0.1 ≤ x, y ≤ 10: optimum (1, 1), objective 2.
 struct Bilinear;
@@ -78,7 +50,7 @@ fn circle_with(kind: QpBackendKind) {
         qp_backend: kind,
         ..SqpSettings::default()
     };
-    let r = solve(&mut Circle, &[0.0, 0.0], &settings);
+    let r = solve(&mut Circle::unit(), &[0.0, 0.0], &settings);
     let s = std::f64::consts::FRAC_1_SQRT_2;
     eprintln!(
         "{:?} x={:?} iters={} kkt={}",

@@ -7,6 +7,7 @@ use ecoshift_models::recorded::{read, read_dir, RecordedCycle};
 use ecoshift_models::strategy::{Plan, SolveStatus, Strategy};
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
 use ecoshift_strategies::qp::QpBackendKind;
+use ecoshift_strategies::settings::StrategySettings;
 use ecoshift_testkit::{repo, scenario, vehicle};
 
 fn instances() -> Vec<RecordedCycle> {
@@ -34,8 +35,17 @@ fn pdas_step_qps_reach_the_optimum_clarabel_step_qps_reach() {
     let mut worst: f64 = 0.0;
     for rec in instances() {
         let input = rec.plan_input(&veh);
-        let a = objective(&Nmpc::new(with_backend(QpBackendKind::Clarabel)).plan(&input));
-        let b = objective(&Nmpc::new(with_backend(QpBackendKind::Pdas)).plan(&input));
+        let a = objective(
+            &Nmpc::new(
+                with_backend(QpBackendKind::Clarabel)
+                    .on_paper_loop()
+                    .unwrap(),
+            )
+            .plan(&input),
+        );
+        let b = objective(
+            &Nmpc::new(with_backend(QpBackendKind::Pdas).on_paper_loop().unwrap()).plan(&input),
+        );
         assert!(rel(a, b) < 1e-5, "{}: clarabel {a} vs pdas {b}", rec.id);
         worst = worst.max(rel(a, b));
     }
@@ -119,7 +129,7 @@ fn the_objective_test_stops_at_the_step_tests_optimum() {
         let input = rec.plan_input(&veh);
         let mut step_only = NmpcSettings::default();
         step_only.sqp.obj_tol = 0.0;
-        let a = objective(&Nmpc::new(step_only).plan(&input));
+        let a = objective(&Nmpc::new(step_only.on_paper_loop().unwrap()).plan(&input));
         let b = objective(&Nmpc::default().plan(&input));
         assert!(
             rel(a, b) < 1e-5,
@@ -149,7 +159,7 @@ fn relaxed_nmpc_converges_where_the_interior_point_steps_stalled() {
         for kind in [QpBackendKind::Clarabel, QpBackendKind::Pdas] {
             let mut s = RelaxedNmpcSettings::default();
             s.nmpc.sqp.qp_backend = kind;
-            let p = RelaxedNmpc::new(s).plan(&rec.plan_input(&veh));
+            let p = RelaxedNmpc::new(s.on_paper_loop().unwrap()).plan(&rec.plan_input(&veh));
             assert_eq!(
                 p.status,
                 SolveStatus::Optimal,
@@ -165,7 +175,8 @@ fn relaxed_nmpc_converges_where_the_interior_point_steps_stalled() {
 fn relaxed_nmpc_holds_its_gear_over_the_first_control_period() {
     let veh = vehicle("three-speed");
     for rec in instances() {
-        let p = RelaxedNmpc::new(RelaxedNmpcSettings::default()).plan(&rec.plan_input(&veh));
+        let p = RelaxedNmpc::new(RelaxedNmpcSettings::default().on_paper_loop().unwrap())
+            .plan(&rec.plan_input(&veh));
         let first: Vec<usize> = p.gear.iter().take(5).copied().collect();
         assert!(
             first.windows(2).all(|w| w[0] == w[1]),
@@ -187,7 +198,8 @@ fn the_augmented_lagrangian_stage_replaces_the_interior_point_fallback() {
     let veh = vehicle("single-speed");
     let (mut fallbacks, mut qps) = (0.0, 0.0);
     for rec in instances() {
-        let p = Nmpc::new(with_backend(QpBackendKind::Pdas)).plan(&rec.plan_input(&veh));
+        let p = Nmpc::new(with_backend(QpBackendKind::Pdas).on_paper_loop().unwrap())
+            .plan(&rec.plan_input(&veh));
         fallbacks += p
             .stats
             .extra
@@ -217,7 +229,7 @@ fn the_second_order_correction_ends_the_maratos_crawl() {
     let last = |soc: bool| {
         let mut s = RelaxedNmpcSettings::default();
         s.nmpc.sqp.second_order_correction = soc;
-        let mut r = RelaxedNmpc::new(s);
+        let mut r = RelaxedNmpc::new(s.on_paper_loop().unwrap());
         let mut plans: Vec<Plan> = chain.iter().map(|c| r.plan(&c.plan_input(&veh))).collect();
         plans.pop().unwrap()
     };
@@ -255,7 +267,7 @@ fn the_open_low_speed_stall_falls_back_with_its_own_status() {
     let veh = vehicle("three-speed");
     let chain = read_dir(&repo().join("strategies/tests/data/relaxed_th55r2_1198")).unwrap();
     assert_eq!(chain.len(), 4);
-    let mut r = RelaxedNmpc::new(RelaxedNmpcSettings::default());
+    let mut r = RelaxedNmpc::new(RelaxedNmpcSettings::default().on_paper_loop().unwrap());
     let mut plans: Vec<Plan> = chain.iter().map(|c| r.plan(&c.plan_input(&veh))).collect();
     let stalled = plans.pop().unwrap();
     for (p, c) in plans.iter().zip(&chain) {

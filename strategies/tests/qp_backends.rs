@@ -10,28 +10,13 @@ use ecoshift_models::Vehicle;
 use ecoshift_strategies::bnb::{self, QpRelaxation, RelaxStatus, RelaxationBackend};
 use ecoshift_strategies::mpc::{build, MpcSettings};
 use ecoshift_strategies::qp::{QpBackendKind, QpData, QpOptions, QpStatus, TolerancePreset};
+use ecoshift_strategies::settings::paper_defaults;
 use std::path::PathBuf;
 
-/// min ½(x0² + x1² + x2²) − x0 − 2 x1  s.t. x0 + x1 + x2 = 1, x0 − x1 ≤ 0.2,
-/// 0 ≤ x ≤ 1: optimum (1/6 + ..): solved below in closed form by KKT.
+/// The small QP with x0 + x1 + x2 = 1 (`ecoshift_testkit::small_qp`), solved
+/// below in closed form by KKT.
 fn small() -> QpData {
-    QpData {
-        n: 3,
-        p: vec![(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0)],
-        q: vec![-1.0, -2.0, 0.0],
-        a: vec![
-            (0, 0, 1.0),
-            (0, 1, 1.0),
-            (0, 2, 1.0),
-            (1, 0, 1.0),
-            (1, 1, -1.0),
-            (2, 0, 1.0),
-            (3, 1, 1.0),
-            (4, 2, 1.0),
-        ],
-        l: vec![1.0, f64::NEG_INFINITY, 0.0, 0.0, 0.0],
-        u: vec![1.0, 0.2, 1.0, 1.0, 1.0],
-    }
+    ecoshift_testkit::small_qp(1.0)
 }
 
 // KKT of `small`: x2 = 0 (its bound is active: the multiplier of the equality
@@ -119,7 +104,7 @@ fn mpc_problem(vehicle: &str) -> ecoshift_strategies::mpc::MpcProblem {
         time_limit_s: 1.0,
         oracle: None,
     };
-    build(&input, &MpcSettings::default()).unwrap()
+    build(&input, paper_defaults::<MpcSettings>().as_ref()).unwrap()
 }
 
 /// OSQP on the MPC root relaxation: whatever it returns (it needs tens of

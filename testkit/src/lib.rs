@@ -36,6 +36,19 @@ pub fn vehicle(name: &str) -> Vehicle {
     Vehicle::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// A committed vehicle with one number changed, as a sweep point does it
+/// (e.g. the paper experiment's `three-speed@eta=0.93`:
+/// `vehicle_variant("three-speed", "transmission.efficiency", 0.93)`).
+pub fn vehicle_variant(name: &str, field: &str, value: f64) -> Vehicle {
+    use ecoshift_models::vehicle_override::{load_with_overrides, FieldOverride};
+    let path = repo().join(format!("vehicles/{name}.toml"));
+    let o = [FieldOverride {
+        field: field.to_owned(),
+        value: toml::Value::Float(value),
+    }];
+    load_with_overrides(&path, &o).unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// A committed scenario by id (`scenarios/<suite>/<run>/manifest.toml`).
 pub fn scenario(id: &str) -> Scenario {
     let path = repo().join(format!("scenarios/{id}/manifest.toml"));
@@ -150,4 +163,157 @@ pub fn concave_pull() -> Problem {
         weights: bp.to_vec(),
     });
     p
+}
+
+/// min ½(x0² + x1² + x2²) − x0 − 2 x1  s.t. x0 + x1 + x2 = `sum`, x0 − x1 ≤ 0.2,
+/// 0 ≤ x ≤ 1: the QP backends' small problem (feasible for `sum` ≤ 2.2, e.g. 1,
+/// with optimum (0, 1, 0), −1.5; infeasible for `sum` = 5).
+pub fn small_qp(sum: f64) -> ecoshift_strategies::qp::QpData {
+    ecoshift_strategies::qp::QpData {
+        n: 3,
+        p: vec![(0, 0, 1.0), (1, 1, 1.0), (2, 2, 1.0)],
+        q: vec![-1.0, -2.0, 0.0],
+        a: vec![
+            (0, 0, 1.0),
+            (0, 1, 1.0),
+            (0, 2, 1.0),
+            (1, 0, 1.0),
+            (1, 1, -1.0),
+            (2, 0, 1.0),
+            (3, 1, 1.0),
+            (4, 2, 1.0),
+        ],
+        l: vec![sum, f64::NEG_INFINITY, 0.0, 0.0, 0.0],
+        u: vec![sum, 0.2, 1.0, 1.0, 1.0],
+    }
+}
+
+/// Every way to satisfy every SOS set of `p` (SOS1: one member; SOS2: one
+/// adjacent pair), as lists of members forced to zero: what brute-force
+/// enumeration over a small problem's set choices solves.
+pub fn sos_choices(p: &ecoshift_strategies::milp::Problem) -> Vec<Vec<usize>> {
+    use ecoshift_strategies::milp::SosKind;
+    let mut out: Vec<Vec<usize>> = vec![vec![]];
+    for s in &p.sets {
+        let n = s.vars.len();
+        let keeps: Vec<Vec<usize>> = match s.kind {
+            SosKind::Sos1 => (0..n).map(|i| vec![i]).collect(),
+            SosKind::Sos2 => (0..n.saturating_sub(1)).map(|i| vec![i, i + 1]).collect(),
+        };
+        let mut next = vec![];
+        for base in &out {
+            for keep in &keeps {
+                let mut z = base.clone();
+                z.extend((0..n).filter(|i| !keep.contains(i)).map(|i| s.vars[i]));
+                next.push(z);
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+/// min (x−2)² + (y−2)²  s.t. x² + y² ≤ r, −10 ≤ x, y ≤ 10: the NLP solvers'
+/// small problem (r = 1: optimum (1/√2, 1/√2); r < 0: infeasible). `poison`
+/// makes its constraint `"nan"` or `"panic"` (fault handling).
+pub struct Circle {
+    pub r: f64,
+    pub poison: Option<&'static str>,
+}
+
+impl Circle {
+    /// r = 1, no poison.
+    pub fn unit() -> Circle {
+        Circle {
+            r: 1.0,
+            poison: None,
+        }
+    }
+}
+
+impl ecoshift_strategies::nmpc::sqp::Nlp for Circle {
+    fn n(&self) -> usize {
+        2
+    }
+    fn m(&self) -> usize {
+        1
+    }
+    fn var_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![-10.0; 2], vec![10.0; 2])
+    }
+    fn con_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![f64::NEG_INFINITY], vec![self.r])
+    }
+    fn objective(&self) -> (&[(usize, usize, f64)], &[f64], f64) {
+        (&[(0, 0, 2.0), (1, 1, 2.0)], &[-4.0, -4.0], 8.0)
+    }
+    fn eval(&self, x: &[f64], c: &mut [f64], jac: &mut Vec<(usize, usize, f64)>) {
+        c[0] = x[0] * x[0] + x[1] * x[1];
+        match self.poison {
+            Some("nan") => c[0] = f64::NAN,
+            Some("panic") => panic!("injected"),
+            _ => {}
+        }
+        jac.push((0, 0, 2.0 * x[0]));
+        jac.push((0, 1, 2.0 * x[1]));
+    }
+    fn hessian(&self, _x: &[f64], y: &[f64], h: &mut Vec<(usize, usize, f64)>) {
+        h.push((0, 0, 2.0 * y[0]));
+        h.push((1, 1, 2.0 * y[0]));
+    }
+    fn jacobian_structure(&self, _x: &[f64]) -> Vec<(usize, usize)> {
+        vec![(0, 0), (0, 1)]
+    }
+}
+
+/// Adds to `p` the `k`-th gear-like choice of the branch-and-bound tests: a
+/// continuous x_k in [−2, 2] and three binaries g_k that sum to 1, as an SOS1
+/// set (weights 1, 2, 3). Returns (x_k, g_k); the caller ties them (a cap row).
+pub fn add_gear_choice(
+    p: &mut ecoshift_strategies::milp::Problem,
+    k: usize,
+) -> (usize, Vec<usize>) {
+    use ecoshift_strategies::milp::{SosKind, SosSet, VarKind};
+    let x = p.add_var(format!("x{k}"), -2.0, 2.0, VarKind::Continuous);
+    let g: Vec<usize> = (0..3)
+        .map(|i| p.add_var(format!("g{k}_{i}"), 0.0, 1.0, VarKind::Integer))
+        .collect();
+    p.add_row(
+        format!("sum{k}"),
+        g.iter().map(|&j| (j, 1.0)).collect(),
+        1.0,
+        1.0,
+    );
+    p.sets.push(SosSet {
+        name: format!("gear{k}"),
+        kind: SosKind::Sos1,
+        vars: g.clone(),
+        weights: vec![1.0, 2.0, 3.0],
+    });
+    (x, g)
+}
+
+/// The plan input at t = 0 with the ego at 0 m, `speed_m_s`, at rest in
+/// acceleration, SOC 0.6, in gear 0, no signals, within `time_limit_s`.
+pub fn start_input<'a>(
+    vehicle: &'a Vehicle,
+    lead: &'a ecoshift_models::prediction::LeadPrediction,
+    speed_m_s: f64,
+    time_limit_s: f64,
+) -> PlanInput<'a> {
+    PlanInput {
+        ego: ecoshift_models::plant::EgoState {
+            time_s: 0.0,
+            pos_m: 0.0,
+            speed_m_s,
+            accel_m_s2: 0.0,
+            soc: 0.6,
+            gear: 0,
+        },
+        lead,
+        vehicle,
+        signals: &[],
+        time_limit_s,
+        oracle: None,
+    }
 }

@@ -81,7 +81,7 @@ pub fn export_text(
 ) -> Result<String> {
     let s = crate::registry::miqp_settings(settings, &crate::sim::LoopSettings::default().grid())
         .map_err(anyhow::Error::msg)?;
-    let mp = ecoshift_strategies::mpc::build(&rec.plan_input(vehicle), &s)
+    let mp = ecoshift_strategies::mpc::build(&rec.plan_input(vehicle), s.as_ref())
         .map_err(|e| anyhow!("instance {}: {e}", rec.id))?;
     use ecoshift_strategies::export::{write_lp, write_mps};
     Ok(if lp {

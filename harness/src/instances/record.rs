@@ -175,14 +175,7 @@ mod tests {
                 soc: 0.8,
                 gear: 0,
             },
-            lead: LeadPrediction {
-                t0_s: 0.0,
-                dt_s: 0.2,
-                pos_m: vec![10.0, 10.0],
-                speed_m_s: vec![0.0, 0.0],
-                sigma_pos_m: vec![0.0, 0.0],
-                source: "t".into(),
-            },
+            lead: LeadPrediction::held(0.0, 0.2, 2, 10.0, 0.0, "t"),
             signals: vec![],
             time_limit_s: 1.0,
         }

@@ -37,7 +37,7 @@ fn experiment() -> ReportData {
         rows.push(row("nmpc", run, "single-speed", 5.0, 200.0 * f));
         rows.push(row("dp", run, "single-speed", 5.0, 150.0 * f));
         rows.push(row("dp", run, "three-speed", 5.0, 170.0 * f));
-        rows.push(row("dp", run, "three-speed-eta93", 5.0, 148.0 * f));
+        rows.push(row("dp", run, "three-speed@eta=0.93", 5.0, 148.0 * f));
         rows.push(row("follower", run, "single-speed", 0.0, 210.0 * f));
         rows.push(row("follower", run, "three-speed", 0.0, 240.0 * f));
     }
@@ -86,8 +86,8 @@ fn the_paper_table_and_the_energy_table_agree_in_sign() {
         ),
         (
             "dp",
-            "three-speed-eta93",
-            "SUMO context: oracle `dp`, `three-speed-eta93` (equal efficiency) vs 1-speed",
+            "three-speed@eta=0.93",
+            "SUMO context: oracle `dp`, `three-speed@eta=0.93` (equal efficiency) vs 1-speed",
         ),
         (
             "follower",

@@ -14,8 +14,9 @@ use crate::results::label;
 use crate::results::RunRow;
 use std::collections::BTreeMap;
 
-/// The three-speed with the single-speed's gearbox efficiency (vehicles/three-speed-eta93.toml).
-pub const THREE_SPEED_EQUAL_ETA: &str = "three-speed-eta93";
+/// The three-speed with the single-speed's gearbox efficiency: the paper
+/// experiment's sweep point `eta = 0.93` on `vehicles/three-speed.toml`.
+pub const THREE_SPEED_EQUAL_ETA: &str = "three-speed@eta=0.93";
 
 /// `dp` on `vehicle` against `dp` on the single-speed in `suite`, over the
 /// scenarios dp ran on `vehicle` [%] (None unless dp ran both on all of them),

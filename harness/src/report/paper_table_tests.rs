@@ -67,7 +67,13 @@ fn gearbox_rows() -> Vec<crate::results::RunRow> {
     let mut rows = vec![
         row("dp", "paper-sumo/run-01", "single-speed", 5.0, 100.0),
         row("dp", "paper-sumo/run-01", "three-speed", 5.0, 126.5),
-        row("dp", "paper-sumo/run-01", "three-speed-eta93", 5.0, 99.26),
+        row(
+            "dp",
+            "paper-sumo/run-01",
+            "three-speed@eta=0.93",
+            5.0,
+            99.26,
+        ),
         row("follower", "paper-sumo/run-01", "single-speed", 0.0, 110.0),
         row("follower", "paper-sumo/run-01", "three-speed", 0.0, 143.0),
         row("nmpc", "paper-sumo/run-01", "single-speed", 5.0, 105.0),
@@ -86,7 +92,7 @@ fn the_why_column_gives_the_measured_causes() {
         .unwrap();
     assert!(
         saving.contains("itself uses +26.50 % on `three-speed`")
-            && saving.contains("-0.74 % on `three-speed-eta93`"),
+            && saving.contains("-0.74 % on `three-speed@eta=0.93`"),
         "{saving}"
     );
     assert!(

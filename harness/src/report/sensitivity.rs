@@ -35,9 +35,7 @@ pub fn map_of(r: &RunRow) -> String {
     variant_label(&r.vehicle, "motor").unwrap_or_else(|| "as-file".into())
 }
 
-/// The sweep label of a point that keeps the vehicle file's own value: such a
-/// point is the plain vehicle, not a variant of it, and is left out of names.
-pub const AS_FILE: &str = "as-file";
+pub use crate::sweep::AS_FILE;
 
 /// A variant name without its `name=as-file` parts (they keep the file's value):
 /// `three-speed@motor=id3,eta=0.83,mass=as-file` reads `three-speed@motor=id3,eta=0.83`.
@@ -143,10 +141,14 @@ pub fn curves(data: &ReportData) -> Curves {
     out
 }
 
-/// The markdown section with tables and one figure per suite; None without sweeps.
+/// The markdown section with tables and one figure per suite; None without a
+/// swept efficiency curve of two points or more.
 pub fn section(data: &ReportData, dir: &Path) -> Result<Option<String>> {
     let c = curves(data);
-    if c.is_empty() {
+    // A curve needs two efficiencies: one swept point beside the vehicle file's
+    // own (the paper experiment's `eta=0.93` beside the plain three-speed, whose
+    // rows carry no override) is an ablation, not a sensitivity.
+    if !c.values().any(|pts| pts.len() >= 2) {
         return Ok(None);
     }
     let mut md =
@@ -288,5 +290,34 @@ mod tests {
         assert!((at("id3 shift=0.5s", "dp") - 12.0).abs() < 1e-9);
         assert!((at("id3", "relaxed-nmpc") - 5.0).abs() < 1e-9);
         assert_eq!(c.len(), 4, "{:?}", c.keys().collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn one_swept_point_beside_the_plain_vehicle_is_no_sensitivity_section() {
+        let one_point = vec![
+            variant("dp", "s/a", "single-speed", None, 100.0),
+            variant("dp", "s/a", "three-speed", None, 126.0),
+            variant("dp", "s/a", "three-speed@eta=0.93", Some(0.93), 99.0),
+        ];
+        let dir = tempfile::tempdir().unwrap();
+        assert_eq!(
+            curves(&data(one_point.clone()))
+                .values()
+                .map(Vec::len)
+                .sum::<usize>(),
+            1
+        );
+        assert!(section(&data(one_point.clone()), dir.path())
+            .unwrap()
+            .is_none());
+        let mut two = one_point;
+        two.push(variant(
+            "dp",
+            "s/a",
+            "three-speed@eta=0.83",
+            Some(0.83),
+            126.0,
+        ));
+        assert!(section(&data(two), dir.path()).unwrap().is_some());
     }
 }

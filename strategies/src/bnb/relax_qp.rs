@@ -65,15 +65,7 @@ impl QpRelaxation {
         })
     }
     fn bound_input(&self) -> BoundInput<'_> {
-        BoundInput {
-            n: self.data.n,
-            p: &self.data.p,
-            q: &self.data.q,
-            a: &self.data.a,
-            l: &self.data.l,
-            u: &self.data.u,
-            split: &self.split,
-        }
+        BoundInput::of(&self.data, &self.split)
     }
 }
 

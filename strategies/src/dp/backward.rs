@@ -13,14 +13,14 @@
 //! the stages between two checkpoints are recomputed when the forward pass reaches
 //! them (about twice the backward work, ~sqrt(N) memory).
 
-use super::grid::Grid;
+use super::grid::StateGrid;
 use super::settings::DpSettings;
 use super::stage_cost::{Transitions, BIG, BIG_THRESHOLD};
 use rayon::prelude::*;
 
 /// Terminal values: 0 inside the band and the terminal condition, BIG elsewhere.
-pub fn terminal_stage(grid: &Grid, settings: &DpSettings) -> Vec<f32> {
-    let k = grid.n_stages;
+pub fn terminal_stage(grid: &StateGrid, settings: &DpSettings) -> Vec<f32> {
+    let k = grid.n_stages();
     let mut out = vec![BIG; grid.stage_len()];
     let t = settings.terminal;
     let lead = grid.lead_at_stage(k);
@@ -47,7 +47,7 @@ pub fn terminal_stage(grid: &Grid, settings: &DpSettings) -> Vec<f32> {
 
 /// One backward step: `out` = V_k from `next` = V_{k+1}.
 pub fn backward_stage(
-    grid: &Grid,
+    grid: &StateGrid,
     tr: &Transitions,
     shift_penalty_j: f64,
     k: usize,
@@ -139,7 +139,7 @@ pub struct Values {
 
 impl Values {
     pub fn solve(
-        grid: &Grid,
+        grid: &StateGrid,
         tr: &Transitions,
         settings: &DpSettings,
         memory_budget_bytes: usize,
@@ -151,13 +151,13 @@ impl Values {
     /// The same recursion from given terminal values (e.g. [`terminal_stage`] plus
     /// a price on the final position, as `dp-mpc` uses).
     pub fn solve_from(
-        grid: &Grid,
+        grid: &StateGrid,
         tr: &Transitions,
         settings: &DpSettings,
         memory_budget_bytes: usize,
         terminal: Vec<f32>,
     ) -> Values {
-        let n = grid.n_stages;
+        let n = grid.n_stages();
         let stage_bytes = grid.stage_len() * 4;
         let every = if (n + 1) * stage_bytes <= memory_budget_bytes {
             1
@@ -202,12 +202,12 @@ impl Values {
     /// V_k (recomputing the segment that holds it if it was not kept).
     pub fn stage(
         &mut self,
-        grid: &Grid,
+        grid: &StateGrid,
         tr: &Transitions,
         settings: &DpSettings,
         k: usize,
     ) -> &[f32] {
-        let k = k.min(grid.n_stages);
+        let k = k.min(grid.n_stages());
         if self.kept[k].is_some() {
             return self.kept[k].as_deref().expect("checked");
         }
@@ -215,7 +215,7 @@ impl Values {
         let pos = match self.segments.iter().position(|(f, _)| *f == first) {
             Some(p) => p,
             None => {
-                let top = ((first - 1) + self.every).min(grid.n_stages);
+                let top = ((first - 1) + self.every).min(grid.n_stages());
                 let mut stages = vec![Vec::new(); top - first];
                 let mut next = self.kept[top].clone().expect("checkpoint kept");
                 for kk in (first..top).rev() {

@@ -23,9 +23,11 @@
 //! against the prediction less β σ, its upper bound against the prediction plus
 //! β σ, so the band narrows by 2 β σ, never below `min_band_m`). A receding-horizon
 //! grid can also be limited to the speeds reachable from the start
-//! ([`Grid::limit_to_reachable`]), which removes no feasible trajectory.
+//! ([`StateGrid::limit_to_reachable`]), which removes no feasible trajectory.
 
 use super::settings::{DpError, DpSettings};
+use crate::settings::Resolved;
+use ecoshift_models::grid::Grid;
 use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::scenario::Trajectory;
 use ecoshift_models::Vehicle;
@@ -120,13 +122,13 @@ impl LeadPath for PredictedLead<'_> {
 }
 
 #[derive(Debug, Clone)]
-pub struct Grid {
+pub struct StateGrid {
     pub t0: f64,
-    pub stage_s: f64,
+    /// The stages from `t0`: whole stages only, at the stage length.
+    pub time: Grid,
     /// Plant steps per stage, and their length [s].
     pub substeps: usize,
     pub sub_dt: f64,
-    pub n_stages: usize,
     /// The trip ends here (inside the last stage if the duration is not a whole
     /// number of stages).
     pub end_time_s: f64,
@@ -164,17 +166,26 @@ pub struct Grid {
     pub speed_range: Vec<(usize, usize)>,
 }
 
-impl Grid {
+impl StateGrid {
+    /// Stage length [s].
+    pub fn stage_s(&self) -> f64 {
+        self.time.dt_s
+    }
+
+    /// Whole stages of the trip.
+    pub fn n_stages(&self) -> usize {
+        self.time.steps()
+    }
+
     pub fn new(
-        settings: &DpSettings,
+        settings: &Resolved<DpSettings>,
         vehicle: &Vehicle,
         lead: &dyn LeadPath,
         t0: f64,
         end_time_s: f64,
         start_pos_m: f64,
         start_speed_m_s: f64,
-    ) -> Result<Grid, DpError> {
-        settings.validate()?;
+    ) -> Result<StateGrid, DpError> {
         if lead.is_empty() {
             return Err(DpError::Scenario("the lead trajectory is empty".into()));
         }
@@ -220,9 +231,10 @@ impl Grid {
         let dx = dv * stage / 2.0;
         // Gap range any speed may need: d_min (+ a start deficit) .. max_v d_max(v).
         let vmax = (nv - 1) as f64 * dv;
-        let gap_lo = settings.d_min_m + s_start.min(0.0);
-        let gap_hi = settings.d_min_m
-            + settings.h_min_s * vmax
+        let spacing = settings.grid().spacing;
+        let gap_lo = spacing.d_min_m + s_start.min(0.0);
+        let gap_hi = spacing.d_min_m
+            + spacing.h_min_s * vmax
             + settings.excess_ceiling_m(vmax)
             + start_ceiling_excess_m;
         let gap_hi = gap_hi.max(settings.d_max_m + start_ceiling_excess_m);
@@ -234,12 +246,14 @@ impl Grid {
             })
             .collect();
         let n_gears = vehicle.n_gears();
-        Ok(Grid {
+        Ok(StateGrid {
             t0,
-            stage_s: stage,
+            time: Grid {
+                horizon_s: n_stages as f64 * stage,
+                dt_s: stage,
+            },
             substeps,
             sub_dt,
-            n_stages,
             end_time_s,
             nv,
             dv,
@@ -259,10 +273,10 @@ impl Grid {
             start_ceiling_excess_m,
             lead_sub,
             lead_speed_end,
-            d_min: settings.d_min_m,
-            h_min: settings.h_min_s,
+            d_min: spacing.d_min_m,
+            h_min: spacing.h_min_s,
             recovery_rate: settings.recovery_rate_m_s,
-            settings_ceiling: (settings.d_max_m, settings.d_min_m, settings.min_band_m),
+            settings_ceiling: (settings.d_max_m, spacing.d_min_m, settings.min_band_m),
             band_cut,
             speed_range: vec![(0, nv - 1); n_stages + 1],
         })
@@ -271,8 +285,9 @@ impl Grid {
     /// Allow at stage k only the speed nodes reachable from `v0` at stage 0 within
     /// the acceleration bounds (exact pruning: nothing feasible is removed).
     pub fn limit_to_reachable(&mut self, v0: f64, accel_min: f64, accel_max: f64) {
+        let stage = self.stage_s();
         for (k, r) in self.speed_range.iter_mut().enumerate() {
-            let tau = k as f64 * self.stage_s;
+            let tau = k as f64 * stage;
             let lo = ((v0 + accel_min * tau).max(0.0) / self.dv - 1e-6)
                 .floor()
                 .max(0.0) as usize;
@@ -298,7 +313,7 @@ impl Grid {
     }
     /// Window slots inside the band at stage k and speed node i (may be empty).
     pub fn valid_slots(&self, k: usize, i: usize) -> (i64, i64) {
-        let (r_lo, r_hi) = self.speed_range[k.min(self.n_stages)];
+        let (r_lo, r_hi) = self.speed_range[k.min(self.n_stages())];
         if i < r_lo || i > r_hi {
             return (0, -1);
         }
@@ -311,7 +326,7 @@ impl Grid {
         (lo.max(0), hi.min(self.nw as i64 - 1))
     }
     pub fn time(&self, k: usize) -> f64 {
-        self.t0 + k as f64 * self.stage_s
+        self.t0 + k as f64 * self.stage_s()
     }
     /// Values stored per stage.
     pub fn stage_len(&self) -> usize {
@@ -338,7 +353,7 @@ impl Grid {
 
     /// The same floor at plant step n (0..=substeps) of stage k.
     pub fn floor_at(&self, k: usize, n: usize) -> f64 {
-        let tau = k as f64 * self.stage_s + n as f64 * self.sub_dt;
+        let tau = k as f64 * self.stage_s() + n as f64 * self.sub_dt;
         (self.s_start + self.recovery_rate * tau).min(0.0)
     }
 
@@ -346,15 +361,15 @@ impl Grid {
     /// start's excess over it, recovered at the recovery rate).
     pub fn ceiling(&self, k: usize, v: f64) -> f64 {
         let (d_max, d_min, band) = self.settings_ceiling;
-        let cut = self.band_cut[k.min(self.n_stages)];
+        let cut = self.band_cut[k.min(self.n_stages())];
         let base = (d_max - d_min - self.h_min * v - cut).max(band);
-        let tau = k as f64 * self.stage_s;
+        let tau = k as f64 * self.stage_s();
         base + (self.start_ceiling_excess_m - self.recovery_rate * tau).max(0.0)
     }
 
     /// Plant steps between the end of the last stage and the end of the trip.
     pub fn tail_steps(&self) -> usize {
-        let left = (self.end_time_s - self.time(self.n_stages)) / self.sub_dt;
+        let left = (self.end_time_s - self.time(self.n_stages())) / self.sub_dt;
         (left - 1e-6).ceil().max(0.0) as usize
     }
 

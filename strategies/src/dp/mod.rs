@@ -33,6 +33,7 @@ pub mod settings;
 pub mod stage_cost;
 mod strategy;
 
+use crate::settings::Resolved;
 pub use settings::{DpError, DpSettings, Terminal};
 pub use strategy::Dp;
 
@@ -40,7 +41,7 @@ use backward::Values;
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::scenario::Trajectory;
 use ecoshift_models::Vehicle;
-use grid::Grid;
+use grid::StateGrid;
 use policy::{fallback, lookup, Choice, LookupCtx};
 use serde::{Deserialize, Serialize};
 use stage_cost::Transitions;
@@ -90,7 +91,7 @@ impl DpStep {
 /// The offline DP's policy lookup: the true lead, stages priced on the plant,
 /// no comfort price.
 fn lookup_ctx<'a>(
-    grid: &'a Grid,
+    grid: &'a StateGrid,
     lead: &'a Trajectory,
     settings: &DpSettings,
     vehicle: &'a Vehicle,
@@ -124,8 +125,8 @@ pub struct DpSolveStats {
 
 /// A solved trip: the value function and the trajectory extracted from it.
 pub struct DpSolution {
-    pub grid: Grid,
-    pub settings: DpSettings,
+    pub grid: StateGrid,
+    pub settings: Resolved<DpSettings>,
     transitions: Transitions,
     values: Values,
     lead: Trajectory,
@@ -144,13 +145,13 @@ pub const VALUE_MEMORY_BUDGET_BYTES: usize = 256 << 20;
 impl DpSolution {
     /// Solve the whole trip from `start` (on the plant's clock) behind `lead` up to `end_time_s`.
     pub fn solve(
-        settings: &DpSettings,
+        settings: &Resolved<DpSettings>,
         vehicle: &Vehicle,
         lead: &Trajectory,
         end_time_s: f64,
         start: EgoState,
     ) -> Result<DpSolution, DpError> {
-        let grid = Grid::new(
+        let grid = StateGrid::new(
             settings,
             vehicle,
             lead,
@@ -167,7 +168,7 @@ impl DpSolution {
         let backward_s = t.elapsed().as_secs_f64();
         let mut sol = DpSolution {
             stats: DpSolveStats {
-                stages: grid.n_stages,
+                stages: grid.n_stages(),
                 speed_nodes: grid.nv,
                 position_nodes: grid.nw,
                 state_gears: grid.state_gears,
@@ -189,7 +190,7 @@ impl DpSolution {
         let t = Instant::now();
         let mut state = start;
         let mut peak = sol.values.bytes();
-        for k in 0..sol.grid.n_stages {
+        for k in 0..sol.grid.n_stages() {
             let (mut c, ok) = sol.choose(vehicle, k, state);
             if k == 0 && ok {
                 sol.value_at_start_j = Some(c.value_j);
@@ -232,13 +233,13 @@ impl DpSolution {
 
     /// Stage index for a plant time (re-plans are expected on stage boundaries).
     pub fn stage_of(&self, t: f64) -> usize {
-        ((t - self.grid.t0) / self.grid.stage_s).round().max(0.0) as usize
+        ((t - self.grid.t0) / self.grid.stage_s()).round().max(0.0) as usize
     }
 
     /// The policy's command for stage k from `state`, and whether it is feasible
     /// (otherwise it is the braking fallback).
     pub fn choose(&mut self, vehicle: &Vehicle, k: usize, state: EgoState) -> (Choice, bool) {
-        if k >= self.grid.n_stages {
+        if k >= self.grid.n_stages() {
             let ctx = self.ctx(vehicle);
             return match self.tail(vehicle, state) {
                 Some(c) => (c, true),
@@ -311,12 +312,12 @@ impl DpSolution {
         let k0 = self.stage_of(state.time_s);
         let mut out = Vec::new();
         let mut s = state;
-        for k in k0..(k0 + stages).min(self.grid.n_stages) {
+        for k in k0..(k0 + stages).min(self.grid.n_stages()) {
             let (c, ok) = self.choose(vehicle, k, s);
             s = c.end;
             out.push((c, ok));
         }
-        if k0 + stages > self.grid.n_stages {
+        if k0 + stages > self.grid.n_stages() {
             if let Some(c) = self.tail(vehicle, s) {
                 out.push((c, true));
             }

@@ -16,7 +16,7 @@
 //! the limit is dropped for that stage and counted. With 1 s stages and the
 //! vehicles' +-3 m/s^3 this rarely binds.
 
-use super::grid::{Grid, LeadPath};
+use super::grid::{LeadPath, StateGrid};
 use super::stage_cost::{simulate_stage, StageCost, Transitions, BIG_THRESHOLD};
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::Vehicle;
@@ -40,7 +40,14 @@ pub struct Choice {
 /// V_k at position `p` and speed node j: exact on a node, else linear between the
 /// two neighbouring position nodes (only off-grid starts and plant drift need it);
 /// `None` if infeasible.
-pub fn value_at(grid: &Grid, values: &[f32], k: usize, p: f64, j: usize, gs: usize) -> Option<f64> {
+pub fn value_at(
+    grid: &StateGrid,
+    values: &[f32],
+    k: usize,
+    p: f64,
+    j: usize,
+    gs: usize,
+) -> Option<f64> {
     let x = grid.slot(k, p);
     if !(x > -1e-6 && x < (grid.nw - 1) as f64 + 1e-6) {
         return None;
@@ -64,7 +71,7 @@ pub fn value_at(grid: &Grid, values: &[f32], k: usize, p: f64, j: usize, gs: usi
 }
 
 pub struct LookupCtx<'a> {
-    pub grid: &'a Grid,
+    pub grid: &'a StateGrid,
     pub vehicle: &'a Vehicle,
     /// The lead the band is checked against (the truth for `dp`, the prediction
     /// less β σ for `dp-mpc`).
@@ -83,7 +90,7 @@ impl LookupCtx<'_> {
     /// acceleration, the cost-to-go where it ends, and the shift penalty.
     fn stage_value(&self, energy_j: f64, accel: f64, cost_to_go: f64, shifts: bool) -> f64 {
         let pen = if shifts { self.shift_penalty_j } else { 0.0 };
-        energy_j + self.accel_weight * accel * accel * self.grid.stage_s + cost_to_go + pen
+        energy_j + self.accel_weight * accel * accel * self.grid.stage_s() + cost_to_go + pen
     }
 }
 
@@ -102,7 +109,7 @@ struct Best {
 impl Best {
     fn new(ctx: &LookupCtx<'_>, state: &EgoState) -> Self {
         let lim = &ctx.vehicle.config.limits;
-        let dt = ctx.grid.stage_s;
+        let dt = ctx.grid.stage_s();
         Best {
             jerk_lo: lim.jerk_min_m_s3 * dt - 1e-9,
             jerk_hi: lim.jerk_max_m_s3 * dt + 1e-9,
@@ -140,7 +147,7 @@ pub fn lookup(ctx: &LookupCtx<'_>, k: usize, state: EgoState, next: &[f32]) -> O
     let grid = ctx.grid;
     let veh = ctx.vehicle;
     let lim = &veh.config.limits;
-    let (m, dt) = (grid.substeps, grid.stage_s);
+    let (m, dt) = (grid.substeps, grid.stage_s());
     let v = state.speed_m_s.max(0.0);
     let t = state.time_s;
     let lead: Vec<f64> = (0..=m)
@@ -210,7 +217,7 @@ pub fn lookup_on_node(
     next: &[f32],
 ) -> Option<Choice> {
     let grid = ctx.grid;
-    let (m, dt) = (grid.substeps, grid.stage_s);
+    let (m, dt) = (grid.substeps, grid.stage_s());
     let t = state.time_s;
     let lead: Vec<f64> = (0..=m)
         .map(|n| ctx.lead.pos(t + n as f64 * grid.sub_dt))
@@ -274,7 +281,7 @@ pub fn fallback(ctx: &LookupCtx<'_>, state: EgoState) -> Choice {
     let lim = &ctx.vehicle.config.limits;
     let v = state.speed_m_s.max(0.0);
     let accel = if v > 0.0 {
-        lim.accel_min_m_s2.max(-v / grid.stage_s)
+        lim.accel_min_m_s2.max(-v / grid.stage_s())
     } else {
         0.0
     };

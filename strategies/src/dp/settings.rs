@@ -6,7 +6,11 @@
 //! documented speed-dependent ceiling d_max(v) = max(d_max, d_min + h_min v + min_band)
 //! as a *hard* upper bound; the lower bound is always hard.
 
-use ecoshift_models::grid::{LoopGrid, SpacingLimits};
+use crate::settings::{
+    non_negative, or_loop, positive, spacing_on, PlanGrid, Resolved, SettingsError,
+    StrategySettings,
+};
+use ecoshift_models::grid::{Grid, LoopGrid};
 use serde::{Deserialize, Serialize};
 
 /// Bad settings (or a bad scenario) given to the DP; solver outcomes are statuses.
@@ -46,15 +50,17 @@ impl Terminal {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DpSettings {
-    /// Stage length [s]; a whole multiple of `plant_dt_s` that divides the 1 s re-plan period.
+    /// Stage length [s]; a whole multiple of the loop's plant step that divides
+    /// its control period (re-plans fall on stage boundaries).
     pub stage_s: f64,
     /// Speed grid spacing [m/s]; the acceleration resolution is speed_step / stage
     /// and the position resolution speed_step * stage / 2 (see `grid`).
     pub speed_step_m_s: f64,
-    /// The plant's step [s]: stage costs are integrated with the plant itself at this step.
-    pub plant_dt_s: f64,
-    pub d_min_m: f64,
-    pub h_min_s: f64,
+    /// Spacing; none (default) = the loop's. May only be larger.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub d_min_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub h_min_s: Option<f64>,
     pub d_max_m: f64,
     /// Smallest band width kept at high speed (speed-dependent d_max: the paper's band is empty at highway speeds) [m].
     pub min_band_m: f64,
@@ -69,8 +75,11 @@ pub struct DpSettings {
     /// state and tightened back at this rate [m/s].
     pub recovery_rate_m_s: f64,
     pub terminal: Terminal,
-    /// Length of the plan returned per call [s] (rolled out with the DP policy).
-    pub plan_horizon_s: f64,
+    /// Length of the plan returned per call [s] (rolled out with the DP policy);
+    /// none (default) = the loop's horizon. The offline DP reads the true lead
+    /// (an oracle), not the prediction, so its plan may be longer.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan_horizon_s: Option<f64>,
     /// Enforce the jerk bounds as a rate limit |a_k - a_{k-1}| <= j stage between
     /// stages when the policy is looked up (see `policy`).
     pub jerk_rate_limit: bool,
@@ -100,24 +109,20 @@ impl DpSettings {
         DpSettings {
             stage_s: 1.0,
             speed_step_m_s: 0.2,
-            plant_dt_s: LoopGrid::PAPER.plant_dt_s,
-            d_min_m: SpacingLimits::PAPER.d_min_m,
-            h_min_s: SpacingLimits::PAPER.h_min_s,
+            d_min_m: None,
+            h_min_s: None,
             d_max_m: 40.0,
             min_band_m: 10.0,
             shift_penalty_j: 0.0,
             recovery_rate_m_s: 1.0,
             terminal: Terminal::WITH_LEAD,
-            plan_horizon_s: LoopGrid::PAPER.prediction.horizon_s,
+            plan_horizon_s: None,
             jerk_rate_limit: true,
         }
     }
 
-    /// Plant steps per stage.
-    pub fn substeps(&self) -> usize {
-        (self.stage_s / self.plant_dt_s).round() as usize
-    }
-
+    /// Check every value but the grid's and spacing's (which resolving on a
+    /// loop checks: [`StrategySettings`]).
     pub fn validate(&self) -> Result<(), DpError> {
         let pos = |field: &'static str, v: f64| {
             if v.is_finite() && v > 0.0 {
@@ -141,41 +146,12 @@ impl DpSettings {
         };
         pos("stage_s", self.stage_s)?;
         pos("speed_step_m_s", self.speed_step_m_s)?;
-        pos("plant_dt_s", self.plant_dt_s)?;
-        nonneg("d_min_m", self.d_min_m)?;
-        nonneg("h_min_s", self.h_min_s)?;
         pos("d_max_m", self.d_max_m)?;
         nonneg("min_band_m", self.min_band_m)?;
         nonneg("shift_penalty_j", self.shift_penalty_j)?;
         pos("recovery_rate_m_s", self.recovery_rate_m_s)?;
-        pos("plan_horizon_s", self.plan_horizon_s)?;
-        let m = self.stage_s / self.plant_dt_s;
-        if (m - m.round()).abs() > 1e-6 || m.round() < 1.0 {
-            return Err(DpError::Setting {
-                field: "stage_s",
-                reason: format!(
-                    "expected a whole multiple of plant_dt_s = {} s, found {} s",
-                    self.plant_dt_s, self.stage_s
-                ),
-            });
-        }
-        // Re-plans come every 1 s and must fall on stage boundaries.
-        let per = 1.0 / self.stage_s;
-        if (per - per.round()).abs() > 1e-6 {
-            return Err(DpError::Setting {
-                field: "stage_s",
-                reason: format!(
-                    "expected a stage that divides the 1 s re-plan period, found {} s",
-                    self.stage_s
-                ),
-            });
-        }
-        if self.d_max_m <= self.d_min_m && self.min_band_m <= 0.0 {
-            return Err(DpError::Setting {
-                field: "d_max_m",
-                reason: "the spacing band is empty at every speed (d_max <= d_min, min_band 0)"
-                    .into(),
-            });
+        if let Some(h) = self.plan_horizon_s {
+            pos("plan_horizon_s", h)?;
         }
         if let Some(t) = self.terminal.speed_tol_m_s {
             nonneg("terminal.speed_tol_m_s", t)?;
@@ -185,15 +161,70 @@ impl DpSettings {
         }
         Ok(())
     }
+}
+
+/// A DP's stages on loop `g`: each a whole number of plant steps (its cost
+/// integrates the plant at the plant's own step: any other step would measure
+/// a different energy than the plant does) that divides the control period.
+pub(crate) fn check_stage(g: &LoopGrid, field: &str, stage_s: f64) -> Result<(), SettingsError> {
+    positive(field, stage_s)?;
+    if !crate::settings::whole(stage_s / g.plant_dt_s) {
+        return Err(SettingsError::OffLoop(format!(
+            "field `{field}` = {stage_s}: expected a whole multiple of the experiment's \
+             `loop.plant_dt_s` = {}",
+            g.plant_dt_s
+        )));
+    }
+    g.check_divides_period(field, stage_s)
+        .map_err(SettingsError::OffLoop)
+}
+
+impl StrategySettings for DpSettings {
+    /// The plan is `plan_horizon_s` at the stage step; its spacing at least the loop's.
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+        check_stage(g, "stage_s", self.stage_s)?;
+        let spacing = spacing_on(g, "", [self.d_min_m, self.h_min_s])?;
+        non_negative("d_min_m", spacing.d_min_m)?;
+        non_negative("h_min_s", spacing.h_min_s)?;
+        Ok(PlanGrid {
+            plan: Grid {
+                horizon_s: or_loop(self.plan_horizon_s, g.prediction.horizon_s),
+                dt_s: self.stage_s,
+            },
+            spacing,
+            on: *g,
+        })
+    }
+    fn validate_on(&self, grid: &PlanGrid) -> Result<(), SettingsError> {
+        self.validate()
+            .map_err(|e| SettingsError::Invalid(e.to_string()))?;
+        if self.d_max_m <= grid.spacing.d_min_m && self.min_band_m <= 0.0 {
+            return Err(SettingsError::Invalid(
+                "field `d_max_m`: the spacing band is empty at every speed (d_max <= d_min, \
+                 min_band 0)"
+                    .into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Resolved<DpSettings> {
+    /// Plant steps per stage.
+    pub fn substeps(&self) -> usize {
+        (self.stage_s / self.grid().on.plant_dt_s).round() as usize
+    }
 
     /// Upper bound on the excess gap s at speed v: d_max(v) - d_min - h_min v.
     pub fn excess_ceiling_m(&self, v: f64) -> f64 {
-        (self.d_max_m - self.d_min_m - self.h_min_s * v).max(self.min_band_m)
+        let sp = self.grid().spacing;
+        (self.d_max_m - sp.d_min_m - sp.h_min_s * v).max(self.min_band_m)
     }
 
     /// Excess gap s = gap - (d_min + h_min v).
     pub fn excess_gap_m(&self, gap: f64, v: f64) -> f64 {
-        gap - self.d_min_m - self.h_min_s * v
+        let sp = self.grid().spacing;
+        gap - sp.d_min_m - sp.h_min_s * v
     }
 }
 

@@ -18,7 +18,7 @@
 //! polynomial (`Vehicle::power_fit`) the MPCs use, P_b = P_aux + max(P_drv / η,
 //! η P_drv): it separates "better model" from "better solver" (used by `dp-mpc`).
 
-use super::grid::Grid;
+use super::grid::StateGrid;
 use ecoshift_models::efficiency::{battery_side_power_w, EtaPlacement};
 use ecoshift_models::plant::{Command, EgoState, Plant, StepRecord};
 use ecoshift_models::Vehicle;
@@ -113,12 +113,17 @@ pub fn simulate_stage(
 }
 
 impl Transitions {
-    pub fn build(grid: &Grid, vehicle: &Vehicle, soc: f64) -> Transitions {
+    pub fn build(grid: &StateGrid, vehicle: &Vehicle, soc: f64) -> Transitions {
         Self::build_with(grid, vehicle, soc, StageCost::Plant)
     }
 
     /// The table under a given cost model (the offline `dp` uses the plant's).
-    pub fn build_with(grid: &Grid, vehicle: &Vehicle, soc: f64, cost: StageCost) -> Transitions {
+    pub fn build_with(
+        grid: &StateGrid,
+        vehicle: &Vehicle,
+        soc: f64,
+        cost: StageCost,
+    ) -> Transitions {
         let (ng, no, m) = (grid.n_gears, grid.n_off, grid.substeps);
         type Row = (Vec<f32>, Vec<f64>, Vec<f64>, Vec<bool>);
         let rows: Vec<Row> = (0..grid.nv)
@@ -135,7 +140,7 @@ impl Transitions {
                     if j < 0 || j >= grid.nv as i64 {
                         continue;
                     }
-                    let accel = (grid.v(j as usize) - v) / grid.stage_s;
+                    let accel = (grid.v(j as usize) - v) / grid.stage_s();
                     let start = EgoState {
                         time_s: 0.0,
                         pos_m: 0.0,
@@ -187,7 +192,7 @@ impl Transitions {
 
     /// The same table with a comfort price w a^2 stage added to every feasible
     /// transition's cost (for the backward recursion; energies stay in `self`).
-    pub fn with_accel_price(&self, grid: &Grid, weight: f64) -> Transitions {
+    pub fn with_accel_price(&self, grid: &StateGrid, weight: f64) -> Transitions {
         let mut t = Transitions {
             energy: self.energy.clone(),
             dpos: self.dpos.clone(),
@@ -199,8 +204,8 @@ impl Transitions {
                 for o in 0..grid.n_off {
                     let at = (i * grid.n_gears + g) * grid.n_off + o;
                     if t.energy[at] < BIG_THRESHOLD {
-                        let a = (grid.off_min + o as i64) as f64 * grid.dv / grid.stage_s;
-                        t.energy[at] += (weight * a * a * grid.stage_s) as f32;
+                        let a = (grid.off_min + o as i64) as f64 * grid.dv / grid.stage_s();
+                        t.energy[at] += (weight * a * a * grid.stage_s()) as f32;
                     }
                 }
             }
@@ -208,11 +213,11 @@ impl Transitions {
         t
     }
 
-    pub fn energy(&self, grid: &Grid, i: usize, g: usize, o: usize) -> f32 {
+    pub fn energy(&self, grid: &StateGrid, i: usize, g: usize, o: usize) -> f32 {
         self.energy[(i * grid.n_gears + g) * grid.n_off + o]
     }
     /// Displacement and speed after plant step n (1-based) of transition (i, o).
-    pub fn kin(&self, grid: &Grid, i: usize, o: usize, n: usize) -> (f64, f64) {
+    pub fn kin(&self, grid: &StateGrid, i: usize, o: usize, n: usize) -> (f64, f64) {
         let at = (i * grid.n_off + o) * grid.substeps + n - 1;
         (self.dpos[at], self.vsub[at])
     }

@@ -3,11 +3,12 @@
 //! actual ego state, rolled out over the plan horizon.
 
 use super::{DpError, DpSettings, DpSolution};
+use crate::settings::Resolved;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
 use std::time::Instant;
 
 pub struct Dp {
-    settings: DpSettings,
+    settings: Resolved<DpSettings>,
     solution: Option<DpSolution>,
     /// Why the solve could not be done (bad scenario), reported in every plan.
     error: Option<DpError>,
@@ -18,19 +19,18 @@ pub struct Dp {
 }
 
 impl Dp {
-    /// Checks the settings; the solve itself happens on the first `plan()` call.
-    pub fn new(settings: DpSettings) -> Result<Dp, DpError> {
-        settings.validate()?;
-        Ok(Dp {
+    /// The solve itself happens on the first `plan()` call.
+    pub fn new(settings: Resolved<DpSettings>) -> Dp {
+        Dp {
             settings,
             solution: None,
             error: None,
             solve_time_s: 0.0,
             solved_for: None,
-        })
+        }
     }
 
-    pub fn settings(&self) -> &DpSettings {
+    pub fn settings(&self) -> &Resolved<DpSettings> {
         &self.settings
     }
     /// The solved trip (after the first `plan()` call).
@@ -93,7 +93,8 @@ impl Strategy for Dp {
         let Some(sol) = self.solution.as_mut() else {
             return self.fallback_plan(input, SolveStatus::Fallback);
         };
-        let stages = (self.settings.plan_horizon_s / self.settings.stage_s).ceil() as usize;
+        let plan = self.settings.grid().plan;
+        let stages = (plan.horizon_s / plan.dt_s).ceil() as usize;
         let steps = sol.rollout(input.vehicle, input.ego, stages.max(1));
         if steps.is_empty() {
             // Past the end of the trip: hold the speed.

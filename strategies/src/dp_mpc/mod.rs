@@ -32,11 +32,12 @@ pub mod settings;
 pub use settings::{DpMpcError, DpMpcSettings};
 
 use crate::dp::backward::{terminal_stage, Values};
-use crate::dp::grid::{Grid, LeadPath, PredictedLead};
+use crate::dp::grid::{LeadPath, PredictedLead, StateGrid};
 use crate::dp::policy::{fallback, lookup, lookup_on_node, Choice, LookupCtx};
 use crate::dp::stage_cost::{StageCost, Transitions, BIG_THRESHOLD};
 use crate::dp::{DpSettings, Terminal, VALUE_MEMORY_BUDGET_BYTES};
 use crate::mpc::solution::fallback_plan;
+use crate::settings::{resolve, Resolved};
 use ecoshift_models::plant::EgoState;
 use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
@@ -54,8 +55,10 @@ struct Table {
 }
 
 pub struct DpMpc {
-    settings: DpMpcSettings,
-    dp: DpSettings,
+    settings: Resolved<DpMpcSettings>,
+    /// The DP of each horizon, and of the relaxed re-solve (free end, wider band).
+    dp: Resolved<DpSettings>,
+    relaxed: Resolved<DpSettings>,
     table: Option<Table>,
     /// Table builds so far (1 per run unless the SOC drifts or the vehicle changes).
     pub table_builds: usize,
@@ -109,22 +112,34 @@ fn bad_input(input: &PlanInput<'_>) -> Option<String> {
 }
 
 impl DpMpc {
-    pub fn new(settings: DpMpcSettings) -> Result<DpMpc, DpMpcError> {
-        settings.validate()?;
+    pub fn new(settings: Resolved<DpMpcSettings>) -> Result<DpMpc, DpMpcError> {
+        let strict = settings.dp_settings(settings.grid());
+        let relaxed = DpSettings {
+            terminal: Terminal::FREE,
+            min_band_m: strict.min_band_m + settings.relaxed_extra_band_m,
+            ..strict.clone()
+        };
+        let on = |s: DpSettings| {
+            resolve(s, &settings.grid().on).map_err(|e| DpMpcError::Setting {
+                field: "settings",
+                reason: e.to_string(),
+            })
+        };
         Ok(DpMpc {
-            dp: settings.dp_settings(),
+            dp: on(strict)?,
+            relaxed: on(relaxed)?,
             settings,
             table: None,
             table_builds: 0,
         })
     }
 
-    pub fn settings(&self) -> &DpMpcSettings {
+    pub fn settings(&self) -> &Resolved<DpMpcSettings> {
         &self.settings
     }
 
     /// Build (or keep) the stage-cost table for this vehicle and SOC.
-    fn ensure_table(&mut self, vehicle: &Vehicle, grid: &Grid, soc: f64) {
+    fn ensure_table(&mut self, vehicle: &Vehicle, grid: &StateGrid, soc: f64) {
         let fresh = self.table.as_ref().is_some_and(|t| {
             t.vehicle == vehicle.name() && (t.soc - soc).abs() <= self.settings.soc_rebuild_tol
         });
@@ -146,14 +161,19 @@ impl DpMpc {
     }
 
     /// The grid of this cycle (band and terminal from `dp`).
-    fn grid(&self, dp: &DpSettings, input: &PlanInput<'_>, lead: &dyn LeadPath) -> Option<Grid> {
+    fn grid(
+        &self,
+        dp: &Resolved<DpSettings>,
+        input: &PlanInput<'_>,
+        lead: &dyn LeadPath,
+    ) -> Option<StateGrid> {
         let e = input.ego;
-        let mut grid = Grid::new(
+        let mut grid = StateGrid::new(
             dp,
             input.vehicle,
             lead,
             e.time_s,
-            e.time_s + self.settings.horizon_s,
+            e.time_s + self.settings.grid().plan.horizon_s,
             e.pos_m,
             e.speed_m_s,
         )
@@ -171,32 +191,24 @@ impl DpMpc {
     /// the band (cycles/udds three-speed: the gap grew past 2 km, and the position
     /// grid with it, until one cycle took minutes).
     fn safe_plan(&self, input: &PlanInput<'_>, status: SolveStatus) -> Plan {
-        let n = (self.settings.horizon_s / self.settings.plan_dt_s).round() as usize;
+        let grid = self.settings.grid();
         let e = input.ego;
         let gap = if input.lead.is_empty() {
             f64::NAN
         } else {
             input.lead.at(e.time_s).0 - e.pos_m
         };
-        let floor = self.dp.d_min_m + self.dp.h_min_s * e.speed_m_s.max(0.0);
+        let floor = grid.spacing.d_min_m + grid.spacing.h_min_s * e.speed_m_s.max(0.0);
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(gap >= floor) {
             return self.braking_plan(input, status);
         }
-        fallback_plan(
-            input,
-            n,
-            self.settings.plan_dt_s,
-            self.dp.h_min_s,
-            self.dp.d_min_m,
-            status,
-            SolveStats::default(),
-        )
+        fallback_plan(input, grid, status, SolveStats::default())
     }
 
     fn braking_plan(&self, input: &PlanInput<'_>, status: SolveStatus) -> Plan {
         let lim = &input.vehicle.config.limits;
-        let n = (self.settings.horizon_s / self.settings.plan_dt_s).round() as usize;
+        let (n, dt) = (self.settings.grid().steps(), self.settings.grid().dt_s());
         let v = input.ego.speed_m_s;
         let accel = if v > 0.0 && v.is_finite() {
             lim.accel_min_m_s2
@@ -204,7 +216,7 @@ impl DpMpc {
             0.0
         };
         Plan {
-            dt_s: self.settings.plan_dt_s,
+            dt_s: dt,
             accel_m_s2: vec![accel; n],
             gear: vec![input.ego.gear.min(input.vehicle.n_gears() - 1); n],
             friction_brake_n: vec![0.0; n],
@@ -228,7 +240,7 @@ struct Solved {
 /// would "save" the distance it falls back inside the band and the next ones
 /// would pay it back (the receding horizon's myopia); with it, ending further
 /// back is worth only what it really saves.
-fn distance_price_j_per_m(grid: &Grid, tr: &Transitions, weight: f64) -> f64 {
+fn distance_price_j_per_m(grid: &StateGrid, tr: &Transitions, weight: f64) -> f64 {
     if weight <= 0.0 {
         return 0.0;
     }
@@ -240,7 +252,7 @@ fn distance_price_j_per_m(grid: &Grid, tr: &Transitions, weight: f64) -> f64 {
     if e >= BIG_THRESHOLD || !e.is_finite() {
         return 0.0;
     }
-    weight * (e as f64 / (grid.v(i) * grid.stage_s)).max(0.0)
+    weight * (e as f64 / (grid.v(i) * grid.stage_s())).max(0.0)
 }
 
 /// The horizon's terminal values: `dp`'s end condition (0 inside, BIG outside),
@@ -248,7 +260,7 @@ fn distance_price_j_per_m(grid: &Grid, tr: &Transitions, weight: f64) -> f64 {
 /// the kinetic energy short of (`kinetic.0` J/J) or above (`kinetic.1` J/J) the
 /// predicted lead's final speed.
 fn terminal_values(
-    grid: &Grid,
+    grid: &StateGrid,
     dp: &DpSettings,
     tr: &Transitions,
     vehicle: &Vehicle,
@@ -256,7 +268,7 @@ fn terminal_values(
     kinetic: (f64, f64),
 ) -> Vec<f32> {
     let mut terminal = terminal_stage(grid, dp);
-    let k = grid.n_stages;
+    let k = grid.n_stages();
     let price = distance_price_j_per_m(grid, tr, distance_weight);
     let lead = grid.lead_at_stage(k);
     let m = vehicle.mass();
@@ -283,7 +295,7 @@ fn solve_horizon(
     distance_weight: f64,
     accel_weight: f64,
     kinetic: (f64, f64),
-    grid: &Grid,
+    grid: &StateGrid,
     tr: &Transitions,
     priced: &Transitions,
     vehicle: &Vehicle,
@@ -309,7 +321,7 @@ fn solve_horizon(
     let first = lookup(&ctx, 0, ego, values.stage(grid, tr, dp, 1))?;
     let mut choices = vec![(first, true)];
     let mut state = first.end;
-    for k in 1..grid.n_stages {
+    for k in 1..grid.n_stages() {
         let next = values.stage(grid, tr, dp, k + 1);
         let node = (state.speed_m_s / grid.dv).round();
         let on_node = (state.speed_m_s - node * grid.dv).abs() < 1e-6 && node >= 0.0;
@@ -340,8 +352,7 @@ impl Strategy for DpMpc {
             return;
         }
         let lead = Extended(PredictedLead::new(input.lead, self.settings.beta));
-        let dp = self.dp.clone();
-        if let Some(grid) = self.grid(&dp, input, &lead) {
+        if let Some(grid) = self.grid(&self.dp, input, &lead) {
             self.ensure_table(input.vehicle, &grid, input.ego.soc);
         }
     }
@@ -351,12 +362,7 @@ impl Strategy for DpMpc {
             return self.safe_plan(input, SolveStatus::Fallback);
         }
         let lead = Extended(PredictedLead::new(input.lead, self.settings.beta));
-        let strict = self.dp.clone();
-        let relaxed = DpSettings {
-            terminal: Terminal::FREE,
-            min_band_m: strict.min_band_m + self.settings.relaxed_extra_band_m,
-            ..strict.clone()
-        };
+        let (strict, relaxed) = (self.dp.clone(), self.relaxed.clone());
         let Some(grid) = self.grid(&strict, input, &lead) else {
             return self.safe_plan(input, SolveStatus::Fallback);
         };
@@ -408,8 +414,9 @@ impl Strategy for DpMpc {
             plan.stats.extra.insert("dp_mpc_relaxed".into(), 1.0);
             return plan;
         };
-        let per = (self.settings.stage_s / self.settings.plan_dt_s).round() as usize;
-        let n = (self.settings.horizon_s / self.settings.plan_dt_s).round() as usize;
+        let plan_grid = self.settings.grid().plan;
+        let per = (self.settings.stage_s / plan_grid.dt_s).round() as usize;
+        let n = plan_grid.steps();
         let mut accel = Vec::with_capacity(n);
         let mut gear = Vec::with_capacity(n);
         for (c, _) in &s.choices {
@@ -446,7 +453,7 @@ impl Strategy for DpMpc {
             f64::from(u8::from(first.jerk_relaxed)),
         );
         Plan {
-            dt_s: self.settings.plan_dt_s,
+            dt_s: plan_grid.dt_s,
             accel_m_s2: accel,
             gear,
             friction_brake_n: vec![0.0; n],

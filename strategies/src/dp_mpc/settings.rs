@@ -12,9 +12,11 @@
 //! `relaxed_extra_band_m`; only if that fails too does it brake (status
 //! `infeasible`).
 
+use crate::dp::settings::check_stage;
 use crate::dp::stage_cost::StageCost;
 use crate::dp::{DpSettings, Terminal};
-use ecoshift_models::grid::LoopGrid;
+use crate::settings::{or_loop, spacing_on, whole, PlanGrid, SettingsError, StrategySettings};
+use ecoshift_models::grid::{Grid, LoopGrid};
 use serde::{Deserialize, Serialize};
 
 /// Bad `dp-mpc` settings; the error names the field.
@@ -26,22 +28,28 @@ pub enum DpMpcError {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DpMpcSettings {
-    /// Look-ahead [s] (the MPCs' 10 s); a whole number of stages.
-    pub horizon_s: f64,
+    /// Look-ahead [s]; none (default) = the loop's (the MPCs' 10 s). A whole
+    /// number of stages; may only be shorter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizon_s: Option<f64>,
     /// DP stage length [s] (default 1 s: one control period); a whole multiple of
-    /// `plant_dt_s` that divides the 1 s re-plan period.
+    /// the loop's plant step that divides its control period, and no finer than
+    /// the prediction (the DP samples it at its stages).
     pub stage_s: f64,
     /// Speed grid spacing [m/s] (default 0.2: 0.2 m/s² acceleration steps at 1 s
     /// stages and 0.1 m position steps, `dp`'s coarse grid).
     pub speed_step_m_s: f64,
-    /// Step of the returned plan [s] (the MPCs' 0.2 s); divides `stage_s`.
-    pub plan_dt_s: f64,
-    /// The plant's step [s]: stage costs are integrated on the plant at this step.
-    pub plant_dt_s: f64,
+    /// Step of the returned plan [s]; none (default) = the loop's prediction
+    /// step (the MPCs' 0.2 s). Divides `stage_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan_dt_s: Option<f64>,
     /// Confidence factor on the prediction's σ (the MPCs' β = 1).
     pub beta: f64,
-    pub d_min_m: f64,
-    pub h_min_s: f64,
+    /// Spacing; none (default) = the loop's. May only be larger.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub d_min_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub h_min_s: Option<f64>,
     pub d_max_m: f64,
     /// Smallest band width kept (speed-dependent d_max, as in `dp`) [m].
     pub min_band_m: f64,
@@ -89,16 +97,14 @@ pub struct DpMpcSettings {
 
 impl Default for DpMpcSettings {
     fn default() -> Self {
-        let g = LoopGrid::PAPER;
         DpMpcSettings {
-            horizon_s: g.prediction.horizon_s,
+            horizon_s: None,
             stage_s: 1.0,
             speed_step_m_s: 0.2,
-            plan_dt_s: g.prediction.dt_s,
-            plant_dt_s: g.plant_dt_s,
+            plan_dt_s: None,
             beta: 1.0,
-            d_min_m: g.spacing.d_min_m,
-            h_min_s: g.spacing.h_min_s,
+            d_min_m: None,
+            h_min_s: None,
             d_max_m: 40.0,
             min_band_m: 10.0,
             shift_penalty_j: 0.0,
@@ -141,19 +147,14 @@ impl DpMpcSettings {
 
     pub const PRESETS: &'static [&'static str] = &["default", "coarse", "fine", "paper-fit"];
 
-    /// Stages per horizon.
-    pub fn stages(&self) -> usize {
-        (self.horizon_s / self.stage_s).round() as usize
-    }
-
-    /// The offline DP's settings for this grid and band.
-    pub fn dp_settings(&self) -> DpSettings {
+    /// The offline DP's settings for this grid and band on `grid` (what these
+    /// settings resolved to).
+    pub fn dp_settings(&self, grid: &PlanGrid) -> DpSettings {
         DpSettings {
             stage_s: self.stage_s,
             speed_step_m_s: self.speed_step_m_s,
-            plant_dt_s: self.plant_dt_s,
-            d_min_m: self.d_min_m,
-            h_min_s: self.h_min_s,
+            d_min_m: Some(grid.spacing.d_min_m),
+            h_min_s: Some(grid.spacing.h_min_s),
             d_max_m: self.d_max_m,
             min_band_m: self.min_band_m,
             shift_penalty_j: self.shift_penalty_j,
@@ -165,14 +166,15 @@ impl DpMpcSettings {
                     .map(|t| t.max(0.5 * self.speed_step_m_s + 1e-9)),
                 ..self.terminal
             },
-            plan_horizon_s: self.horizon_s,
+            plan_horizon_s: Some(grid.plan.horizon_s),
             jerk_rate_limit: self.jerk_rate_limit,
         }
     }
 
-    pub fn validate(&self) -> Result<(), DpMpcError> {
+    /// Every value but the grid's, on the grid these settings resolved to.
+    pub fn validate(&self, grid: &PlanGrid) -> Result<(), DpMpcError> {
         use crate::dp::DpError;
-        self.dp_settings().validate().map_err(|e| match e {
+        self.dp_settings(grid).validate().map_err(|e| match e {
             DpError::Setting { field, reason } => DpMpcError::Setting {
                 field: if field == "plan_horizon_s" {
                     "horizon_s"
@@ -187,31 +189,6 @@ impl DpMpcSettings {
             },
         })?;
         let bad = |field: &'static str, reason: String| Err(DpMpcError::Setting { field, reason });
-        let whole = |x: f64| (x - x.round()).abs() < 1e-6 && x.round() >= 1.0;
-        if !whole(self.horizon_s / self.stage_s) {
-            return bad(
-                "horizon_s",
-                format!(
-                    "expected a whole number of stages of stage_s = {} s, found {} s",
-                    self.stage_s, self.horizon_s
-                ),
-            );
-        }
-        if !(self.plan_dt_s.is_finite() && self.plan_dt_s > 0.0) {
-            return bad(
-                "plan_dt_s",
-                format!("expected a positive number, found {}", self.plan_dt_s),
-            );
-        }
-        if !whole(self.stage_s / self.plan_dt_s) {
-            return bad(
-                "plan_dt_s",
-                format!(
-                    "expected a step that divides stage_s = {} s, found {} s",
-                    self.stage_s, self.plan_dt_s
-                ),
-            );
-        }
         if !(self.beta.is_finite() && self.beta >= 0.0) {
             return bad(
                 "beta",
@@ -263,5 +240,47 @@ impl DpMpcSettings {
             );
         }
         Ok(())
+    }
+}
+
+impl StrategySettings for DpMpcSettings {
+    /// The plan is the horizon at `plan_dt_s`; the stages sample the prediction.
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+        let horizon_s = or_loop(self.horizon_s, g.prediction.horizon_s);
+        check_stage(g, "stage_s", self.stage_s)?;
+        g.check_planning_grid(
+            ["horizon_s", "stage_s"],
+            Grid {
+                horizon_s,
+                dt_s: self.stage_s,
+            },
+        )
+        .map_err(SettingsError::OffLoop)?;
+        if !whole(horizon_s / self.stage_s) {
+            return Err(SettingsError::OffLoop(format!(
+                "field `horizon_s`: expected a whole number of stages of stage_s = {} s, found {} s",
+                self.stage_s, horizon_s
+            )));
+        }
+        let plan_dt_s = or_loop(self.plan_dt_s, g.prediction.dt_s);
+        crate::settings::positive("plan_dt_s", plan_dt_s)?;
+        if !whole(self.stage_s / plan_dt_s) {
+            return Err(SettingsError::OffLoop(format!(
+                "field `plan_dt_s`: expected a step that divides stage_s = {} s, found {} s",
+                self.stage_s, plan_dt_s
+            )));
+        }
+        Ok(PlanGrid {
+            plan: Grid {
+                horizon_s,
+                dt_s: plan_dt_s,
+            },
+            spacing: spacing_on(g, "", [self.d_min_m, self.h_min_s])?,
+            on: *g,
+        })
+    }
+    fn validate_on(&self, grid: &PlanGrid) -> Result<(), SettingsError> {
+        self.validate(grid)
+            .map_err(|e| SettingsError::Invalid(e.to_string()))
     }
 }

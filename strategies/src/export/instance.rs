@@ -31,6 +31,22 @@ pub struct Instance {
     pub problem: Problem,
 }
 
+impl Instance {
+    /// `problem` and what our branch-and-bound found on it, in the current format.
+    pub fn solved(
+        meta: BTreeMap<String, serde_json::Value>,
+        problem: Problem,
+        outcome: &crate::bnb::BnbOutcome,
+    ) -> Self {
+        Instance {
+            format_version: FORMAT_VERSION,
+            meta,
+            ours: Some(super::our_result(outcome)),
+            problem,
+        }
+    }
+}
+
 pub fn write_instance(path: &Path, inst: &Instance) -> Result<(), String> {
     let text = serde_json::to_string(inst).map_err(|e| format!("{}: {e}", path.display()))?;
     std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))

@@ -2,8 +2,8 @@
 //! quadratic objective as `[ ... ] / 2` with Q's entries (diagonal v x², off-
 //! diagonal 2v x y inside the bracket so that ½·bracket is our ½ xᵀQx).
 
-use super::{clean, num, CONST_VAR};
-use crate::milp::{Problem, SosKind, VarKind};
+use super::{clean, num, write_sos, CONST_VAR};
+use crate::milp::{Problem, VarKind};
 use std::fmt::Write;
 
 fn term(o: &mut String, coef: f64, var: &str) {
@@ -93,20 +93,18 @@ pub fn write_lp(p: &Problem) -> String {
             let _ = writeln!(o, " {n}");
         }
     }
-    if !p.sets.is_empty() {
-        let _ = writeln!(o, "SOS");
-        for s in &p.sets {
-            let t = match s.kind {
-                SosKind::Sos1 => "S1",
-                SosKind::Sos2 => "S2",
-            };
-            let _ = write!(o, " {}: {t}::", clean(&s.name));
-            for (&j, w) in s.vars.iter().zip(&s.weights) {
-                let _ = write!(o, " {}:{}", vn[j], num(*w));
-            }
-            let _ = writeln!(o);
-        }
-    }
+    write_sos(
+        &mut o,
+        p,
+        &vn,
+        |o, name, t| {
+            let _ = write!(o, " {name}: {t}::");
+        },
+        |o, var, w| {
+            let _ = write!(o, " {var}:{w}");
+        },
+        "\n",
+    );
     let _ = writeln!(o, "End");
     o
 }

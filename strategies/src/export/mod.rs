@@ -38,6 +38,33 @@ pub(crate) fn num(x: f64) -> String {
 }
 
 /// Write `<dir>/<stem>.mps`, `.lp` and `.json` (the instance with `ours`).
+/// The `SOS` section both text formats share: each set's name and type written
+/// by `head`, each member's name and weight by `member`, `end` after a set.
+fn write_sos(
+    o: &mut String,
+    p: &crate::milp::Problem,
+    vn: &[String],
+    head: fn(&mut String, &str, &str),
+    member: fn(&mut String, &str, &str),
+    end: &str,
+) {
+    if p.sets.is_empty() {
+        return;
+    }
+    o.push_str("SOS\n");
+    for s in &p.sets {
+        let t = match s.kind {
+            crate::milp::SosKind::Sos1 => "S1",
+            crate::milp::SosKind::Sos2 => "S2",
+        };
+        head(o, &clean(&s.name), t);
+        for (&j, w) in s.vars.iter().zip(&s.weights) {
+            member(o, &vn[j], &num(*w));
+        }
+        o.push_str(end);
+    }
+}
+
 pub fn export_files(
     dir: &std::path::Path,
     stem: &str,

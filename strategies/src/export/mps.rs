@@ -7,8 +7,8 @@
 //! `var:weight` form is silently misread by SCIP 10 as unconstrained). QUADOBJ lists the upper triangle once: the objective is
 //! cᵀx + ½ xᵀQx with Q symmetric, as our [`Problem`] stores it.
 
-use super::{clean, num, CONST_VAR};
-use crate::milp::{Problem, SosKind, VarKind};
+use super::{clean, num, write_sos, CONST_VAR};
+use crate::milp::{Problem, VarKind};
 use std::fmt::Write;
 
 pub fn write_mps(p: &Problem) -> String {
@@ -107,19 +107,18 @@ pub fn write_mps(p: &Problem) -> String {
         }
     }
     let _ = writeln!(o, " FX bnd {CONST_VAR} 1");
-    if !p.sets.is_empty() {
-        let _ = writeln!(o, "SOS");
-        for s in &p.sets {
-            let t = match s.kind {
-                SosKind::Sos1 => "S1",
-                SosKind::Sos2 => "S2",
-            };
-            let _ = writeln!(o, " {t} {}", clean(&s.name));
-            for (&j, w) in s.vars.iter().zip(&s.weights) {
-                let _ = writeln!(o, "    {} {}", vn[j], num(*w));
-            }
-        }
-    }
+    write_sos(
+        &mut o,
+        p,
+        &vn,
+        |o, name, t| {
+            let _ = writeln!(o, " {t} {name}");
+        },
+        |o, var, w| {
+            let _ = writeln!(o, "    {var} {w}");
+        },
+        "",
+    );
     if !p.q.is_empty() {
         let _ = writeln!(o, "QUADOBJ");
         let mut q = std::collections::BTreeMap::new();

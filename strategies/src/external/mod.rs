@@ -222,7 +222,8 @@ impl Strategy for External {
     }
 
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        let fallback = || crate::follower::harness_fallback(input);
+        let grid = self.grid;
+        let fallback = || crate::follower::harness_fallback(input, &grid);
         if self.fault.is_some() {
             return fallback();
         }

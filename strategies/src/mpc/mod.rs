@@ -29,7 +29,7 @@ pub mod testbed;
 pub use builder::{build, BuildError, MpcProblem};
 pub use layout::{CycleData, Layout};
 pub use settings::{
-    BigMRule, CutoffForm, EtaPlacement, Formulation, GearForm, McCormickForm, MpcSettings,
+    BigMRule, CutoffForm, EtaPlacement, Formulation, GearForm, McCormickForm, MpcOn, MpcSettings,
 };
 pub use shifting::{ShiftContext, ShiftMemory, ShiftSettings};
 pub use solve::{solve_cycle, CycleSolution};

@@ -21,11 +21,12 @@
 //! (issue 24: 196.2 Wh/km on paper-sumo 01/02, above the non-eco follower).
 
 use super::builder::MpcProblem;
-use super::settings::MpcSettings;
+use super::settings::MpcOn;
 use crate::dp::stage_cost::StageCost;
 use crate::dp_mpc::{DpMpc, DpMpcSettings};
 use crate::nmpc::relaxed::{RelaxedNmpc, RelaxedNmpcSettings};
 use crate::nmpc::NmpcSettings;
+use crate::settings::resolve;
 use ecoshift_models::strategy::{PlanInput, SolveStatus, Strategy};
 use ecoshift_models::Vehicle;
 use serde::{Deserialize, Serialize};
@@ -63,18 +64,21 @@ impl ScheduleSeed {
     /// `dp-mpc` paper-fit on the MPC's grid and spacing; `Err` when its grid
     /// cannot express them (e.g. a horizon that is not a whole number of 1 s
     /// stages).
-    pub fn dp_mpc(s: &MpcSettings) -> Result<Self, String> {
+    pub fn dp_mpc(s: MpcOn<'_>) -> Result<Self, String> {
+        let grid = s.grid();
         let settings = DpMpcSettings {
-            horizon_s: s.horizon_s,
-            plan_dt_s: s.dt_s,
+            horizon_s: Some(grid.plan.horizon_s),
+            plan_dt_s: Some(grid.plan.dt_s),
             beta: s.beta,
-            d_min_m: s.d_min_m,
-            h_min_s: s.h_min_s,
+            d_min_m: Some(grid.spacing.d_min_m),
+            h_min_s: Some(grid.spacing.h_min_s),
             d_max_m: s.d_max_m,
             cost_model: StageCost::PaperFit,
             ..DpMpcSettings::default()
         };
-        let dp = DpMpc::new(settings).map_err(|e| format!("dp-mpc seed: {e}"))?;
+        let seed = |e: String| format!("dp-mpc seed: {e}");
+        let settings = resolve(settings, &grid.on).map_err(|e| seed(e.to_string()))?;
+        let dp = DpMpc::new(settings).map_err(|e| seed(e.to_string()))?;
         Ok(ScheduleSeed {
             name: "dp-mpc",
             strategy: Box::new(dp),
@@ -83,8 +87,8 @@ impl ScheduleSeed {
 
     /// `relaxed-nmpc` on the MIQP's own settings (without its shift rows, which
     /// the NLP cannot hold).
-    pub fn relaxed_nmpc(s: &MpcSettings) -> Result<Self, String> {
-        let mut mpc = s.clone();
+    pub fn relaxed_nmpc(s: MpcOn<'_>) -> Result<Self, String> {
+        let mut mpc = (*s).clone();
         mpc.gear_change = Default::default();
         let settings = RelaxedNmpcSettings {
             nmpc: NmpcSettings {
@@ -93,10 +97,8 @@ impl ScheduleSeed {
             },
             ..RelaxedNmpcSettings::default()
         };
-        settings
-            .nmpc
-            .validate()
-            .map_err(|e| format!("relaxed-nmpc seed: {e}"))?;
+        let settings =
+            resolve(settings, &s.grid().on).map_err(|e| format!("relaxed-nmpc seed: {e}"))?;
         Ok(ScheduleSeed {
             name: "relaxed-nmpc",
             strategy: Box::new(RelaxedNmpc::new(settings)),
@@ -105,10 +107,10 @@ impl ScheduleSeed {
 
     /// The seeds `s.seeds` turns on that can be built (the names of those
     /// that cannot are in the `Err` list).
-    pub fn all(s: &MpcSettings) -> (Vec<ScheduleSeed>, Vec<String>) {
+    pub fn all(s: MpcOn<'_>) -> (Vec<ScheduleSeed>, Vec<String>) {
         let mut built = vec![];
         let mut failed = vec![];
-        let wanted: [(bool, fn(&MpcSettings) -> Result<Self, String>); 2] = [
+        let wanted: [(bool, fn(MpcOn<'_>) -> Result<Self, String>); 2] = [
             (s.seeds.dp_mpc, Self::dp_mpc),
             (s.seeds.relaxed_nmpc, Self::relaxed_nmpc),
         ];

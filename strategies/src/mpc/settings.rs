@@ -10,7 +10,10 @@ use super::seeds::SeedSettings;
 use super::shifting::ShiftSettings;
 use crate::bnb::{BnbSettings, ClarabelOptions};
 use crate::qp::{QpBackendKind, QpOptions};
-use ecoshift_models::grid::{LoopGrid, SpacingLimits};
+use crate::settings::{
+    non_negative, planning_grid, positive, PlanGrid, Resolved, SettingsError, StrategySettings,
+};
+use ecoshift_models::grid::{field_in, LoopGrid};
 use serde::{Deserialize, Serialize};
 
 /// How the gear disjunction (w = r_g v, T r_g = F_r, max regen) is written.
@@ -159,10 +162,14 @@ impl Default for Formulation {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MpcSettings {
-    /// Prediction horizon [s] (paper: 10 s).
-    pub horizon_s: f64,
-    /// Euler step [s] (paper: 0.2 s).
-    pub dt_s: f64,
+    /// Prediction horizon [s]; none (default) = the loop's (paper: 10 s). May
+    /// only be shorter ([`crate::settings`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub horizon_s: Option<f64>,
+    /// Euler step [s]; none (default) = the loop's prediction step (paper:
+    /// 0.2 s). May only be coarser.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
     /// Terminal position weight [1/m²] (our choice).
     pub w0: f64,
     /// Battery energy weight [1/J] (our choice: cost in kJ).
@@ -178,14 +185,16 @@ pub struct MpcSettings {
     pub w_terminal_speed: f64,
     /// Confidence factor on the prediction's σ (our choice: 1, ~84 % one-sided).
     pub beta: f64,
-    /// Minimum spacing [m] (paper: 5).
-    pub d_min_m: f64,
+    /// Minimum spacing [m]; none (default) = the loop's (paper: 5). May only be larger.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub d_min_m: Option<f64>,
     /// Maximum spacing [m] (paper: 40).
     pub d_max_m: f64,
     /// Optional speed-dependent growth of d_max: d_max + this · v_lead [s]; 0 = paper.
     pub d_max_headway_s: f64,
-    /// Minimum time headway [s] (paper: 1.5).
-    pub h_min_s: f64,
+    /// Minimum time headway [s]; none (default) = the loop's (paper: 1.5). May only be larger.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub h_min_s: Option<f64>,
     /// Number of equally spaced speed breakpoints from 0 to v_lim (paper: 33).
     pub n_breakpoints: usize,
     /// Optional hard cap on the min-spacing slack [m] (None = paper, always
@@ -217,8 +226,6 @@ pub struct MpcSettings {
     /// relaxation or two, ~40 ms each on the full horizon, and the shifted previous
     /// schedule is almost always the better start).
     pub fixed_gear_starts_when_warm: bool,
-    /// Plan period applied by the closed loop [s] (the shift of the warm start).
-    pub shift_s: f64,
     /// Shift penalty and minimum dwell ([`super::shifting`]); default none (paper).
     #[serde(default)]
     pub gear_change: ShiftSettings,
@@ -230,12 +237,10 @@ pub struct MpcSettings {
 
 impl Default for MpcSettings {
     fn default() -> Self {
-        // The loop's grid and spacing replace these in every experiment
-        // (`loop_grid`); the paper's are the defaults outside one.
-        let (grid, spacing) = (LoopGrid::PAPER.prediction, SpacingLimits::PAPER);
+        // Grid and spacing are the loop's unless overridden (`crate::settings`).
         MpcSettings {
-            horizon_s: grid.horizon_s,
-            dt_s: grid.dt_s,
+            horizon_s: None,
+            dt_s: None,
             w0: 0.05,
             w1: 1e-3,
             w2: 0.5,
@@ -243,10 +248,10 @@ impl Default for MpcSettings {
             w_min: 10.0,
             w_terminal_speed: 0.0,
             beta: 1.0,
-            d_min_m: spacing.d_min_m,
+            d_min_m: None,
             d_max_m: 40.0,
             d_max_headway_s: 0.0,
-            h_min_s: spacing.h_min_s,
+            h_min_s: None,
             n_breakpoints: 33,
             slack_cap_m: None,
             lead_brake_m_s2: None,
@@ -258,7 +263,6 @@ impl Default for MpcSettings {
             warm_start: true,
             fixed_gear_starts: true,
             fixed_gear_starts_when_warm: false,
-            shift_s: LoopGrid::PAPER.control_period_s,
             gear_change: ShiftSettings::default(),
             seeds: SeedSettings::default(),
         }
@@ -266,12 +270,34 @@ impl Default for MpcSettings {
 }
 
 impl MpcSettings {
-    /// Number of Euler steps N = horizon / dt.
-    pub fn steps(&self) -> usize {
-        (self.horizon_s / self.dt_s).round() as usize
+    /// The plan grid and spacing on loop `g`; `prefix` is where these settings
+    /// sit in the strategy's table (for errors).
+    pub fn plan_grid_in(&self, g: &LoopGrid, prefix: &str) -> Result<PlanGrid, SettingsError> {
+        let grid = planning_grid(
+            g,
+            prefix,
+            [("horizon_s", self.horizon_s), ("dt_s", self.dt_s)],
+            [self.d_min_m, self.h_min_s],
+        )?;
+        let (p, at) = (grid.plan, |f| field_in(prefix, f));
+        positive(&at("horizon_s"), p.horizon_s)?;
+        positive(&at("dt_s"), p.dt_s)?;
+        non_negative(&at("d_min_m"), grid.spacing.d_min_m)?;
+        non_negative(&at("h_min_s"), grid.spacing.h_min_s)?;
+        let n = p.horizon_s / p.dt_s;
+        if (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
+            return Err(SettingsError::Invalid(format!(
+                "field `{}`: {} is not a whole number of dt_s = {} steps",
+                at("horizon_s"),
+                p.horizon_s,
+                p.dt_s
+            )));
+        }
+        Ok(grid)
     }
 
-    /// Check every value; the error names the field.
+    /// Check every value but the grid's (which [`Self::plan_grid_in`] checks);
+    /// the error names the field.
     pub fn validate(&self) -> Result<(), String> {
         let pos = |f: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
@@ -291,15 +317,6 @@ impl MpcSettings {
                 ))
             }
         };
-        pos("horizon_s", self.horizon_s)?;
-        pos("dt_s", self.dt_s)?;
-        let n = self.horizon_s / self.dt_s;
-        if (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
-            return Err(format!(
-                "mpc setting `horizon_s`: {} is not a whole number of dt_s = {} steps",
-                self.horizon_s, self.dt_s
-            ));
-        }
         nonneg("w0", self.w0)?;
         pos("w1", self.w1)?;
         nonneg("w2", self.w2)?;
@@ -307,11 +324,8 @@ impl MpcSettings {
         pos("w_min", self.w_min)?;
         nonneg("w_terminal_speed", self.w_terminal_speed)?;
         nonneg("beta", self.beta)?;
-        nonneg("d_min_m", self.d_min_m)?;
         pos("d_max_m", self.d_max_m)?;
         nonneg("d_max_headway_s", self.d_max_headway_s)?;
-        nonneg("h_min_s", self.h_min_s)?;
-        pos("shift_s", self.shift_s)?;
         if self.n_breakpoints < 2 {
             return Err("mpc setting `n_breakpoints`: expected at least 2".into());
         }
@@ -330,24 +344,44 @@ impl MpcSettings {
     }
 }
 
-/// Validated construction: `MpcSettings::builder().w1(2e-3).build()?`.
+/// Validated construction:
+/// `MpcSettings::builder().w1(2e-3).horizon_s(6.0).build()?` (on the paper's
+/// loop) or `.build_on(&grid)?`.
 pub struct MpcSettingsBuilder(MpcSettings);
 
 macro_rules! setters {
-    ($($f:ident: $t:ty),*) => {
+    (overrides: $($o:ident),*; values: $($f:ident: $t:ty),*) => {
         impl MpcSettingsBuilder {
+            $(pub fn $o(mut self, v: f64) -> Self { self.0.$o = Some(v); self })*
             $(pub fn $f(mut self, v: $t) -> Self { self.0.$f = v; self })*
-            pub fn build(self) -> Result<MpcSettings, String> {
-                self.0.validate()?;
-                Ok(self.0)
+            /// Resolved on the paper's loop ([`LoopGrid::PAPER`]).
+            pub fn build(self) -> Result<Resolved<MpcSettings>, SettingsError> {
+                self.build_on(&LoopGrid::PAPER)
+            }
+            pub fn build_on(self, g: &LoopGrid) -> Result<Resolved<MpcSettings>, SettingsError> {
+                crate::settings::resolve(self.0, g)
             }
         }
     };
 }
-setters!(horizon_s: f64, dt_s: f64, w0: f64, w1: f64, w2: f64, w_max: f64, w_min: f64,
-    w_terminal_speed: f64, beta: f64, d_min_m: f64, d_max_m: f64, d_max_headway_s: f64,
-    h_min_s: f64, n_breakpoints: usize, slack_cap_m: Option<f64>, lead_brake_m_s2: Option<f64>,
+setters!(overrides: horizon_s, dt_s, d_min_m, h_min_s;
+    values: w0: f64, w1: f64, w2: f64, w_max: f64, w_min: f64,
+    w_terminal_speed: f64, beta: f64, d_max_m: f64, d_max_headway_s: f64,
+    n_breakpoints: usize, slack_cap_m: Option<f64>, lead_brake_m_s2: Option<f64>,
     formulation: Formulation,
     bnb: BnbSettings, clarabel: ClarabelOptions, relaxation_backend: QpBackendKind,
     qp: QpOptions, warm_start: bool, fixed_gear_starts: bool, fixed_gear_starts_when_warm: bool,
-    shift_s: f64, gear_change: ShiftSettings, seeds: SeedSettings);
+    gear_change: ShiftSettings, seeds: SeedSettings);
+
+/// MPC settings resolved on a loop (or a part of a larger strategy's, e.g.
+/// `nmpc`'s `mpc` table): what the builder and the solvers take.
+pub type MpcOn<'a> = Resolved<&'a MpcSettings>;
+
+impl StrategySettings for MpcSettings {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+        self.plan_grid_in(g, "")
+    }
+    fn validate_on(&self, _: &PlanGrid) -> Result<(), SettingsError> {
+        self.validate().map_err(SettingsError::Invalid)
+    }
+}

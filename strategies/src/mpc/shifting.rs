@@ -15,7 +15,7 @@
 //! fixes s_k = 0 while k·dt + t_c < D·dt.
 
 use super::builder::{build, BuildError, MpcProblem};
-use super::settings::MpcSettings;
+use super::settings::MpcOn;
 use crate::milp::VarKind;
 use ecoshift_models::strategy::PlanInput;
 use serde::{Deserialize, Serialize};
@@ -72,11 +72,11 @@ pub struct ShiftContext {
 /// `miqp` and `enum` solve (identical to [`build`] with the default settings).
 pub fn build_shift_aware(
     input: &PlanInput<'_>,
-    s: &MpcSettings,
+    s: MpcOn<'_>,
     ctx: ShiftContext,
 ) -> Result<MpcProblem, BuildError> {
     let mut mp = build(input, s)?;
-    add_shift_rows(&mut mp, &s.gear_change, s.w1, s.dt_s, ctx);
+    add_shift_rows(&mut mp, &s.gear_change, s.w1, s.grid().dt_s(), ctx);
     Ok(mp)
 }
 

@@ -137,13 +137,12 @@ pub fn base_stats(out: &BnbOutcome) -> SolveStats {
 /// vehicle's limit, in the lowest gear that does not over-rev.
 pub fn fallback_plan(
     input: &ecoshift_models::strategy::PlanInput<'_>,
-    n: usize,
-    dt: f64,
-    h_min: f64,
-    d_min: f64,
+    grid: &crate::settings::PlanGrid,
     status: SolveStatus,
     stats: SolveStats,
 ) -> Plan {
+    let (n, dt) = (grid.steps(), grid.dt_s());
+    let (h_min, d_min) = (grid.spacing.h_min_s, grid.spacing.d_min_m);
     let veh = input.vehicle;
     let lim = &veh.config.limits;
     let ego = input.ego;

@@ -3,7 +3,7 @@
 //! constant gear), run branch-and-bound, and turn the outcome into a plan.
 
 use super::builder::MpcProblem;
-use super::settings::MpcSettings;
+use super::settings::{MpcOn, MpcSettings};
 use super::solution::{diagnostics, plan_from, Diagnostics};
 use crate::bnb::{self, BnbOutcome, BnbStatus, ClarabelBackend, Restriction};
 use crate::qp::QpBackendKind;
@@ -38,11 +38,7 @@ pub struct CycleSolution {
 }
 
 /// The warm-start restrictions in the order they are tried.
-pub fn warm_starts(
-    mp: &MpcProblem,
-    s: &MpcSettings,
-    prev: Option<&PreviousPlan>,
-) -> Vec<Restriction> {
+pub fn warm_starts(mp: &MpcProblem, s: MpcOn<'_>, prev: Option<&PreviousPlan>) -> Vec<Restriction> {
     warm_starts_seeded(mp, s, prev, &[]).0
 }
 
@@ -51,7 +47,7 @@ pub fn warm_starts(
 /// gears; also the position of the first seed in the list.
 pub fn warm_starts_seeded(
     mp: &MpcProblem,
-    s: &MpcSettings,
+    s: MpcOn<'_>,
     prev: Option<&PreviousPlan>,
     seeds: &[Vec<usize>],
 ) -> (Vec<Restriction>, usize) {
@@ -84,10 +80,28 @@ pub fn warm_starts_seeded(
     (starts, first_seed)
 }
 
+/// Build `input`'s problem and solve it from its cold starts (no previous
+/// plan): a cycle on its own (an exported instance, a probe, a test).
+pub fn solve_once(
+    input: &ecoshift_models::strategy::PlanInput<'_>,
+    s: MpcOn<'_>,
+    time_limit_s: f64,
+) -> Result<(MpcProblem, CycleSolution), super::BuildError> {
+    let mp = super::build(input, s)?;
+    let sol = solve_cycle(
+        &mp,
+        input.vehicle,
+        s,
+        time_limit_s,
+        &warm_starts(&mp, s, None),
+    );
+    Ok((mp, sol))
+}
+
 pub fn solve_cycle(
     mp: &MpcProblem,
     veh: &Vehicle,
-    s: &MpcSettings,
+    s: MpcOn<'_>,
     time_limit_s: f64,
     starts: &[Restriction],
 ) -> CycleSolution {
@@ -115,7 +129,7 @@ pub fn solve_cycle(
     if !(time_limit_s > 0.0) {
         return empty(BnbStatus::TimeLimit, None);
     }
-    let mut backend = match relaxation_backend(&mp.problem, s) {
+    let mut backend = match relaxation_backend(&mp.problem, &s) {
         Ok(b) => b,
         Err(e) => return empty(BnbStatus::NumericalFailure, Some(e)),
     };
@@ -137,13 +151,13 @@ pub fn solve_cycle(
             let d = diagnostics(
                 mp,
                 x,
-                s.dt_s,
+                s.grid().dt_s(),
                 veh.efficiency(),
                 s.formulation.eta,
                 cfg.auxiliary.power_w,
                 [pf.p00, pf.p10, pf.p01, pf.p11],
             );
-            let mut p = plan_from(mp, x, &out, &d, s.dt_s);
+            let mut p = plan_from(mp, x, &out, &d, s.grid().dt_s());
             if let Some(src) = &out.incumbent_source {
                 let code = match src.as_str() {
                     "root-dive" => -1.0,

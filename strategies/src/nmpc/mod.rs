@@ -34,7 +34,9 @@ pub use sqp::{SqpResult, SqpSettings, SqpStatus};
 
 use crate::mpc::layout::KW;
 use crate::mpc::solution::fallback_plan;
-use crate::mpc::{build, MpcProblem, MpcSettings};
+use crate::mpc::{build, MpcOn, MpcProblem, MpcSettings};
+use crate::settings::{PlanGrid, Resolved, SettingsError, StrategySettings};
+use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +65,18 @@ pub enum NlpSolver {
     #[default]
     Sqp,
     Ipopt,
+}
+
+/// `nmpc` settings resolved on a loop (or `relaxed-nmpc`'s `nmpc` part).
+pub type NmpcOn<'a> = Resolved<&'a NmpcSettings>;
+
+impl StrategySettings for NmpcSettings {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+        self.mpc.plan_grid_in(g, "mpc")
+    }
+    fn validate_on(&self, _: &PlanGrid) -> Result<(), SettingsError> {
+        self.validate().map_err(SettingsError::Invalid)
+    }
 }
 
 impl NmpcSettings {
@@ -141,11 +155,11 @@ impl Warm {
     pub fn start_multipliers(
         warm: Option<&Warm>,
         nlp: &NmpcNlp,
-        s: &NmpcSettings,
+        s: NmpcOn<'_>,
         t0_s: f64,
     ) -> Option<Vec<f64>> {
         warm.filter(|_| s.warm_multipliers)
-            .and_then(|w| w.shifted_multipliers(nlp, t0_s, s.mpc.dt_s))
+            .and_then(|w| w.shifted_multipliers(nlp, t0_s, s.grid().dt_s()))
     }
     pub fn from_solution(nlp: &NmpcNlp, x: &[f64], multipliers: &[f64], t0_s: f64) -> Self {
         let n = nlp.n_steps;
@@ -238,22 +252,14 @@ pub(crate) fn plan_of(
     }
 }
 
-pub(crate) fn bad_input_plan(input: &PlanInput<'_>, s: &MpcSettings) -> Plan {
+pub(crate) fn bad_input_plan(input: &PlanInput<'_>, s: MpcOn<'_>) -> Plan {
     let mut stats = SolveStats::default();
     stats.extra.insert("bad_input".into(), 1.0);
-    fallback_plan(
-        input,
-        s.steps(),
-        s.dt_s,
-        s.h_min_s,
-        s.d_min_m,
-        SolveStatus::Fallback,
-        stats,
-    )
+    fallback_plan(input, s.grid(), SolveStatus::Fallback, stats)
 }
 
 pub struct Nmpc {
-    settings: NmpcSettings,
+    settings: Resolved<NmpcSettings>,
     prepared: Option<(f64, Result<MpcProblem, crate::mpc::BuildError>)>,
     warm: Option<Warm>,
     /// The SQP's step-QP backend, kept from cycle to cycle (`sqp::solve_reusing`).
@@ -261,7 +267,7 @@ pub struct Nmpc {
 }
 
 impl Nmpc {
-    pub fn new(settings: NmpcSettings) -> Self {
+    pub fn new(settings: Resolved<NmpcSettings>) -> Self {
         Nmpc {
             settings,
             prepared: None,
@@ -269,7 +275,7 @@ impl Nmpc {
             qp: None,
         }
     }
-    pub fn settings(&self) -> &NmpcSettings {
+    pub fn settings(&self) -> &Resolved<NmpcSettings> {
         &self.settings
     }
     pub fn reset(&mut self) {
@@ -280,7 +286,7 @@ impl Nmpc {
 
 impl Default for Nmpc {
     fn default() -> Self {
-        Self::new(NmpcSettings::default())
+        Self::new(crate::settings::paper_defaults())
     }
 }
 
@@ -290,9 +296,10 @@ impl Default for Nmpc {
 pub(crate) fn take_prepared<W>(
     prepared: &mut Option<(f64, Result<MpcProblem, crate::mpc::BuildError>)>,
     input: &PlanInput<'_>,
-    s: &MpcSettings,
+    s: NmpcOn<'_>,
     warm: &mut Option<W>,
 ) -> Result<MpcProblem, Plan> {
+    let s = s.part(|s| &s.mpc);
     let built = match prepared.take() {
         Some((t, b)) if t == input.ego.time_s => b,
         _ => build(input, s),
@@ -308,7 +315,7 @@ pub(crate) fn take_prepared<W>(
 pub fn fixed_nlp(
     mp: &MpcProblem,
     input: &PlanInput<'_>,
-    s: &NmpcSettings,
+    s: NmpcOn<'_>,
     ratios: &[f64],
     warm: Option<&Warm>,
 ) -> (NmpcNlp, Vec<f64>, Option<Vec<f64>>) {
@@ -316,13 +323,13 @@ pub fn fixed_nlp(
     let nlp = NmpcNlp::new(
         &mp.data,
         input.vehicle,
-        &s.mpc,
+        s.part(|s| &s.mpc),
         &bounds,
         s.cutoff_freeze_iter,
     );
     let x0 = match warm {
         Some(w) => {
-            let (a, fb, _) = w.shifted(input.ego.time_s, s.mpc.dt_s);
+            let (a, fb, _) = w.shifted(input.ego.time_s, s.grid().dt_s());
             nlp.guess(&a, &fb, ratios)
         }
         None => nlp.guess(&[], &[], ratios),
@@ -336,7 +343,7 @@ pub fn fixed_nlp(
 pub(crate) fn solve_fixed(
     mp: &MpcProblem,
     input: &PlanInput<'_>,
-    s: &NmpcSettings,
+    s: NmpcOn<'_>,
     ratios: &[f64],
     warm: Option<&Warm>,
     qp: &mut Option<Box<dyn crate::qp::QpBackend>>,
@@ -370,19 +377,24 @@ pub(crate) fn ipopt_outcome(
 
 impl Strategy for Nmpc {
     fn prepare(&mut self, input: &PlanInput<'_>) {
-        self.prepared = Some((input.ego.time_s, build(input, &self.settings.mpc)));
+        self.prepared = Some((
+            input.ego.time_s,
+            build(input, self.settings.part(|s| &s.mpc)),
+        ));
     }
 
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        let s = self.settings.clone();
-        let (n, dt) = (s.mpc.steps(), s.mpc.dt_s);
-        let mp = match take_prepared(&mut self.prepared, input, &s.mpc, &mut self.warm) {
+        let settings = self.settings.clone();
+        let s = settings.as_ref();
+        let mp = match take_prepared(&mut self.prepared, input, s, &mut self.warm) {
             Ok(mp) => mp,
             Err(fallback) => return fallback,
         };
+        let grid = *s.grid();
+        let (n, dt) = (grid.steps(), grid.dt_s());
         let veh = input.vehicle;
         let r = veh.ratio(s.gear.min(veh.n_gears() - 1));
-        let (mut nlp, x0, y0) = fixed_nlp(&mp, input, &s, &vec![r; n], self.warm.as_ref());
+        let (mut nlp, x0, y0) = fixed_nlp(&mp, input, s, &vec![r; n], self.warm.as_ref());
         let (status, sol, mut stats, y) = match s.solver {
             NlpSolver::Sqp => {
                 let res = sqp::solve_reusing(&mut nlp, &x0, y0.as_deref(), &s.sqp, &mut self.qp);
@@ -411,7 +423,7 @@ impl Strategy for Nmpc {
                 } else {
                     status
                 };
-                fallback_plan(input, n, dt, s.mpc.h_min_s, s.mpc.d_min_m, status, st)
+                fallback_plan(input, &grid, status, st)
             }
         }
     }

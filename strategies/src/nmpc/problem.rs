@@ -24,7 +24,7 @@
 
 use super::sqp::Nlp;
 use crate::mpc::layout::KW;
-use crate::mpc::{CycleData, EtaPlacement, MpcSettings};
+use crate::mpc::{CycleData, EtaPlacement, MpcOn};
 use ecoshift_models::efficiency::battery_side_power_w;
 use ecoshift_models::Vehicle;
 
@@ -95,13 +95,13 @@ impl NmpcNlp {
     pub fn new(
         data: &CycleData,
         veh: &Vehicle,
-        s: &MpcSettings,
+        s: MpcOn<'_>,
         ratio_bounds: &[(f64, f64)],
         cutoff_freeze_iter: usize,
     ) -> Self {
         let cfg = &veh.config;
-        let n = s.steps();
-        let dt = s.dt_s;
+        let grid = *s.grid();
+        let (n, dt, spacing) = (grid.steps(), grid.dt_s(), grid.spacing);
         let pf = veh.power_fit;
         let lim = &cfg.limits;
         let nv = 8 * n + 2;
@@ -191,8 +191,8 @@ impl NmpcNlp {
             let bs = s.beta * sg;
             let c = vec![(p.d(k), 1.0), (p.smax(k), 1.0)];
             row(&mut p, (3, k), c, lp + bs - dmax, INF);
-            let c = vec![(p.d(k), 1.0), (p.v(k), s.h_min_s), (p.smin(k), -1.0)];
-            row(&mut p, (4, k), c, -INF, lp - bs - s.d_min_m);
+            let c = vec![(p.d(k), 1.0), (p.v(k), spacing.h_min_s), (p.smin(k), -1.0)];
+            row(&mut p, (4, k), c, -INF, lp - bs - spacing.d_min_m);
         }
         for b in &data.braking {
             let c = vec![

@@ -24,6 +24,8 @@ use crate::mpc::shifting::count_shifts;
 use crate::mpc::solution::fallback_plan;
 use crate::mpc::{build, MpcProblem};
 use crate::qp::QpBackend;
+use crate::settings::{PlanGrid, Resolved, SettingsError, StrategySettings};
+use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
 use serde::{Deserialize, Serialize};
 
@@ -51,13 +53,22 @@ impl Default for RelaxedNmpcSettings {
 }
 
 pub struct RelaxedNmpc {
-    settings: RelaxedNmpcSettings,
+    settings: Resolved<RelaxedNmpcSettings>,
     prepared: Option<(f64, Result<MpcProblem, crate::mpc::BuildError>)>,
     warm: Option<Warm>,
     /// Step-QP backends kept from cycle to cycle: the relaxed NLP's, and the
     /// fixed-gear candidates' (one structure for both candidates).
     relaxed_qp: Option<Box<dyn QpBackend>>,
     fixed_qp: Option<Box<dyn QpBackend>>,
+}
+
+impl StrategySettings for RelaxedNmpcSettings {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+        self.nmpc.mpc.plan_grid_in(g, "nmpc.mpc")
+    }
+    fn validate_on(&self, _: &PlanGrid) -> Result<(), SettingsError> {
+        self.validate().map_err(SettingsError::Invalid)
+    }
 }
 
 impl RelaxedNmpcSettings {
@@ -83,7 +94,7 @@ impl RelaxedNmpcSettings {
 }
 
 impl RelaxedNmpc {
-    pub fn new(settings: RelaxedNmpcSettings) -> Self {
+    pub fn new(settings: Resolved<RelaxedNmpcSettings>) -> Self {
         RelaxedNmpc {
             settings,
             prepared: None,
@@ -111,17 +122,20 @@ pub fn neighbours(veh: &ecoshift_models::Vehicle, r: f64) -> Vec<usize> {
 
 impl Strategy for RelaxedNmpc {
     fn prepare(&mut self, input: &PlanInput<'_>) {
-        self.prepared = Some((input.ego.time_s, build(input, &self.settings.nmpc.mpc)));
+        let mpc = self.settings.part(|s| &s.nmpc.mpc);
+        self.prepared = Some((input.ego.time_s, build(input, mpc)));
     }
 
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        let s = self.settings.nmpc.clone();
-        let (n, dt) = (s.mpc.steps(), s.mpc.dt_s);
-        let mp = match take_prepared(&mut self.prepared, input, &s.mpc, &mut self.warm) {
+        let settings = self.settings.clone();
+        let s = settings.part(|s| &s.nmpc);
+        let veh = input.vehicle;
+        let grid = *s.grid();
+        let (n, dt) = (grid.steps(), grid.dt_s());
+        let mp = match take_prepared(&mut self.prepared, input, s, &mut self.warm) {
             Ok(mp) => mp,
             Err(fallback) => return fallback,
         };
-        let veh = input.vehicle;
         let rs: Vec<f64> = (0..veh.n_gears()).map(|g| veh.ratio(g)).collect();
         let (rmin, rmax) = (
             rs.iter().copied().fold(f64::INFINITY, f64::min),
@@ -130,7 +144,7 @@ impl Strategy for RelaxedNmpc {
         let mut nlp = NmpcNlp::new(
             &mp.data,
             veh,
-            &s.mpc,
+            s.part(|s| &s.mpc),
             &vec![(rmin, rmax); n],
             s.cutoff_freeze_iter,
         );
@@ -141,14 +155,14 @@ impl Strategy for RelaxedNmpc {
             }
             None => nlp.guess(&[], &[], &vec![veh.ratio(mp.data.gear); n]),
         };
-        let y0 = Warm::start_multipliers(self.warm.as_ref(), &nlp, &s, input.ego.time_s);
+        let y0 = Warm::start_multipliers(self.warm.as_ref(), &nlp, s, input.ego.time_s);
         let res = sqp::solve_reusing(&mut nlp, &x0, y0.as_deref(), &s.sqp, &mut self.relaxed_qp);
         let (status, sol) = outcome(&res);
         let Some((xr, obj_relaxed)) = sol else {
             self.warm = None;
             let mut st = sqp_stats(&res, None);
             st.extra.insert("fallback".into(), 1.0);
-            return fallback_plan(input, n, dt, s.mpc.h_min_s, s.mpc.d_min_m, status, st);
+            return fallback_plan(input, &grid, status, st);
         };
         let relaxed_warm = Warm::from_solution(&nlp, &xr, &res.multipliers, input.ego.time_s);
         let r0 = xr[nlp.r(0)];
@@ -158,7 +172,7 @@ impl Strategy for RelaxedNmpc {
                 .unwrap_or(0)
         };
         let cands = neighbours(veh, r0);
-        let hold_steps = ((s.mpc.shift_s / dt).round() as usize).clamp(1, n);
+        let hold_steps = ((grid.period_s() / dt).round() as usize).clamp(1, n);
         let mut solved: Vec<(usize, Plan, Warm, f64)> = vec![];
         let mut total_iters = res.iterations;
         if rmax - rmin > 1e-9 {
@@ -178,7 +192,7 @@ impl Strategy for RelaxedNmpc {
                 let (fnlp, fres) = solve_fixed(
                     &mp,
                     input,
-                    &s,
+                    s,
                     &sched,
                     Some(&relaxed_warm),
                     &mut self.fixed_qp,

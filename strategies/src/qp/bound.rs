@@ -62,6 +62,21 @@ pub struct BoundInput<'a> {
     pub split: &'a RowSplit,
 }
 
+impl<'a> BoundInput<'a> {
+    /// The bound data of `d` with its rows split by `split`.
+    pub fn of(d: &'a super::QpData, split: &'a RowSplit) -> Self {
+        BoundInput {
+            n: d.n,
+            p: &d.p,
+            q: &d.q,
+            a: &d.a,
+            l: &d.l,
+            u: &d.u,
+            split,
+        }
+    }
+}
+
 fn box_of(b: &BoundInput, j: usize) -> (f64, f64) {
     match b.split.box_row[j] {
         Some(r) => (b.l[r], b.u[r]),

@@ -70,16 +70,7 @@ impl OsqpQp {
             return false;
         }
         let split = RowSplit::detect(&self.data);
-        let b = BoundInput {
-            n: self.data.n,
-            p: &self.data.p,
-            q: &self.data.q,
-            a: &self.data.a,
-            l: &self.data.l,
-            u: &self.data.u,
-            split: &split,
-        };
-        bound::proves_infeasible(&b, y)
+        bound::proves_infeasible(&BoundInput::of(&self.data, &split), y)
     }
 }
 

@@ -3,6 +3,7 @@
 //! plant steps with `Plan::command_at`) summarised, and synthetic scenarios.
 #![allow(dead_code)]
 
+use ecoshift_models::grid::SpacingLimits;
 use ecoshift_models::plant::{Command, EgoState, Plant};
 use ecoshift_models::prediction::LeadPrediction;
 use ecoshift_models::scenario::{Scenario, Trajectory};
@@ -57,8 +58,10 @@ pub fn closed_loop(
         vehicle,
         strategy,
         gear0,
-        d_min,
-        h_min,
+        SpacingLimits {
+            d_min_m: d_min,
+            h_min_s: h_min,
+        },
         &testbed::truth_prediction,
         &mut |_: &ecoshift_models::strategy::Plan| {},
     )
@@ -89,8 +92,7 @@ pub fn closed_loop_with(
     vehicle: &Vehicle,
     strategy: &mut dyn Strategy,
     gear0: usize,
-    d_min: f64,
-    h_min: f64,
+    spacing: SpacingLimits,
     predict: &dyn Fn(&Scenario, f64) -> LeadPrediction,
     inspect: &mut dyn FnMut(&ecoshift_models::strategy::Plan),
 ) -> Replay {
@@ -113,7 +115,7 @@ pub fn closed_loop_with(
     let min_excess_gap_m = out
         .steps
         .iter()
-        .map(|s| sc.lead.at(s.time_s).0 - s.pos_m - d_min - h_min * s.speed_m_s)
+        .map(|s| sc.lead.at(s.time_s).0 - s.pos_m - spacing.d_min_m - spacing.h_min_s * s.speed_m_s)
         .fold(f64::INFINITY, f64::min);
     let shifts = std::iter::once(gear0)
         .chain(out.steps.iter().map(|s| s.gear))

@@ -7,6 +7,7 @@ use anyhow::Result;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The y label of a horizontal bar chart whose rows, bottom to top, are
 /// `names`: the name at a row's centre, nothing between rows.
@@ -17,6 +18,28 @@ pub fn row_name(names: &[String], y: f64) -> String {
         .filter(|_| on_row)
         .cloned()
         .unwrap_or_default()
+}
+
+/// The mesh of a horizontal bar chart: a y label per row (`names`, bottom to
+/// top), no y grid, the x axis described as `x_desc`; and the font of the
+/// values written beside the bars.
+pub fn row_mesh<DB: DrawingBackend>(
+    c: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    names: &[String],
+    x_desc: &str,
+) -> Result<TextStyle<'static>> {
+    c.configure_mesh()
+        .disable_y_mesh()
+        .y_labels(names.len())
+        .y_label_style(("sans-serif", 12))
+        .y_label_formatter(&|y| row_name(names, *y))
+        .x_desc(x_desc)
+        .draw()
+        .map_err(pe)?;
+    Ok(("sans-serif", 12)
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center)))
 }
 
 /// The filled part and the outline of a bar in `look`.

@@ -5,12 +5,11 @@
 
 use super::super::decomposition::Split;
 use super::super::plot::{pe, render, PALETTE};
-use super::bars::row_name;
+use super::bars::row_mesh;
 use super::legend::{legend, legend_height, Sample};
 use super::style::{Look, Style};
 use anyhow::Result;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// The steps in stacking order with their colours (steps are not strategies, so
@@ -81,18 +80,11 @@ pub fn draw(rows: &[Split], dir: &Path) -> Result<String> {
             .build_cartesian_2d(lo..hi, -0.5f64..(n as f64 - 0.5))
             .map_err(pe)?;
         let labels: Vec<String> = names.iter().rev().cloned().collect();
-        c.configure_mesh()
-            .disable_y_mesh()
-            .y_labels(n)
-            .y_label_style(("sans-serif", 12))
-            .y_label_formatter(&|y| row_name(&labels, *y))
-            .x_desc("Wh/km above dp (0 = the full-trip optimum)")
-            .draw()
-            .map_err(pe)?;
-        let beside = ("sans-serif", 12)
-            .into_font()
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Left, VPos::Center));
+        let beside = row_mesh(
+            &mut c,
+            &labels,
+            "Wh/km above dp (0 = the full-trip optimum)",
+        )?;
         for (i, (s, seg)) in rows.iter().zip(&segs).enumerate() {
             let y = (n - 1 - i) as f64;
             for &(k, a, b) in seg {

@@ -6,7 +6,7 @@
 use super::super::plot::{pe, render};
 use super::super::tables::wh_per_km;
 use super::super::ReportData;
-use super::bars::{bar, row_name};
+use super::bars::{bar, row_mesh};
 use super::legend::{legend, legend_height, legend_width, Sample};
 use super::looks::{looks, slots};
 use super::select::{run_label, time_limit_note};
@@ -15,7 +15,6 @@ use super::Figure;
 use crate::results::label;
 use crate::results::RunRow;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -139,18 +138,7 @@ pub fn draw(data: &ReportData, dir: &Path) -> Figure {
                 .map_err(pe)?;
             // Top to bottom in name order: row i sits at y = n-1-i.
             let names: Vec<String> = bars.iter().rev().map(|b| b.name.clone()).collect();
-            c.configure_mesh()
-                .disable_y_mesh()
-                .y_labels(n)
-                .y_label_style(("sans-serif", 12))
-                .y_label_formatter(&|y| row_name(&names, *y))
-                .x_desc("Wh/km")
-                .draw()
-                .map_err(pe)?;
-            let beside = ("sans-serif", 12)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Left, VPos::Center));
+            let beside = row_mesh(&mut c, &names, "Wh/km")?;
             for (i, b) in bars.iter().enumerate() {
                 let (y, v) = ((n - 1 - i) as f64, b.wh_per_km);
                 bar(&mut c, v, y, xmax, b.look)?;

@@ -7,7 +7,7 @@ fn with_preset(mut r: RunRow, preset: &str) -> RunRow {
     r
 }
 
-/// The reviewer's bars: three-speed and three-speed-eta93 in one colour, every
+/// The reviewer's bars: three-speed and three-speed@eta=0.93 in one colour, every
 /// strategy on a vehicle in the same colour, time-limited runs unmarked.
 #[test]
 fn every_bar_of_a_suite_looks_different_and_says_what_stands_behind_it() {
@@ -18,7 +18,7 @@ fn every_bar_of_a_suite_looks_different_and_says_what_stands_behind_it() {
         row("nmpc", "s/1", "single-speed", 5.0, 150.0),
         row("nmpc", "s/2", "single-speed", 5.0, 152.0),
         row("nmpc", "s/1", "three-speed", 5.0, 200.0),
-        row("nmpc", "s/1", "three-speed-eta93", 5.0, 160.0),
+        row("nmpc", "s/1", "three-speed@eta=0.93", 5.0, 160.0),
         row("follower", "s/1", "three-speed", 0.0, 205.0),
         row("dp-mpc", "s/1", "three-speed", 7.0, 195.0),
         with_preset(row("dp-mpc", "s/1", "three-speed", 7.0, 199.0), "paper-fit"),
@@ -38,7 +38,7 @@ fn every_bar_of_a_suite_looks_different_and_says_what_stands_behind_it() {
     let (one, three, eta93) = (
         by("nmpc/single-speed"),
         by("nmpc/three-speed"),
-        by("nmpc/three-speed-eta93"),
+        by("nmpc/three-speed@eta=0.93"),
     );
     assert_eq!(one.look.colour, three.look.colour);
     assert_eq!(three.look.colour, eta93.look.colour);
@@ -57,7 +57,7 @@ fn every_bar_of_a_suite_looks_different_and_says_what_stands_behind_it() {
         "miqp",
         "dp-mpc-paper-fit",
         "follower",
-        "three-speed-eta93",
+        "three-speed@eta=0.93",
         "single-speed",
     ] {
         assert!(

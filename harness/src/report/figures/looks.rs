@@ -1,7 +1,7 @@
 //! One look per series of a figure, keyed (label, variant): the colour is the
 //! label's fixed one ([`super::palette`]), the style slot the variant's (the
 //! vehicle, or a motor map). The paper's vehicles keep their slots in every
-//! figure (single-speed solid, three-speed dashed, three-speed-eta93 dotted);
+//! figure (single-speed solid, three-speed dashed, three-speed@eta=0.93 dotted);
 //! other variants take the lowest free slots in name order. Only when two
 //! series would still look alike (an unknown preset hashed onto a known one's
 //! shade, or more variants than slots) does the later one take the next free
@@ -13,7 +13,7 @@ use crate::registry::StrategyKind;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// The paper's vehicles in their fixed slots.
-const FIXED_SLOTS: [&str; 3] = ["single-speed", "three-speed", "three-speed-eta93"];
+const FIXED_SLOTS: [&str; 3] = ["single-speed", "three-speed", "three-speed@eta=0.93"];
 
 /// The style slot of each variant among `variants`.
 pub fn slots<'a>(variants: impl IntoIterator<Item = &'a str>) -> BTreeMap<String, Style> {

@@ -17,7 +17,7 @@ fn a_series_looks_the_same_in_every_figure() {
         ("dp-mpc", "three-speed"),
         ("enum", "single-speed"),
         ("miqp", "three-speed"),
-        ("relaxed-nmpc", "three-speed-eta93"),
+        ("relaxed-nmpc", "three-speed@eta=0.93"),
     ]);
     let (a, b) = (looks(&one), looks(&two));
     assert_eq!(a[0], b[2]);
@@ -28,7 +28,7 @@ fn a_series_looks_the_same_in_every_figure() {
     assert_eq!(b[3].style.dash(), Dash::Dotted);
     let only = looks(&keys(&[
         ("nmpc", "three-speed"),
-        ("nmpc", "three-speed-eta93"),
+        ("nmpc", "three-speed@eta=0.93"),
     ]));
     assert_eq!(only[0].style.dash(), Dash::Dashed);
     assert_eq!(only[1].style.dash(), Dash::Dotted);
@@ -60,7 +60,7 @@ fn no_two_series_of_a_figure_share_colour_and_style() {
     ]
     .iter()
     .flat_map(|s| {
-        ["single-speed", "three-speed", "three-speed-eta93"]
+        ["single-speed", "three-speed", "three-speed@eta=0.93"]
             .map(|v| ((*s).to_owned(), v.to_owned()))
     })
     .collect();
@@ -103,7 +103,7 @@ fn an_unknown_preset_on_a_known_shade_is_substituted_not_repeated() {
 
 #[test]
 fn slots_give_bars_distinct_fills_and_points_distinct_markers() {
-    let s = slots(["single-speed", "three-speed", "three-speed-eta93", "x"]);
+    let s = slots(["single-speed", "three-speed", "three-speed@eta=0.93", "x"]);
     let fills: Vec<Fill> = s.values().map(|s| s.fill()).collect();
     for (i, f) in fills.iter().enumerate() {
         assert!(!fills[i + 1..].contains(f), "{fills:?}");

@@ -102,7 +102,7 @@ fn every_label_has_one_fixed_colour() {
 }
 
 /// Every experiment's strategies get clearly different colours: the reviewer's
-/// "three-speed and three-speed-eta93 shared one colour" and "dp-mpc and its
+/// "three-speed and three-speed@eta=0.93 shared one colour" and "dp-mpc and its
 /// paper-fit preset overlapped" cannot recur for any committed experiment.
 #[test]
 fn the_strategies_of_every_experiment_differ_clearly_in_colour() {

@@ -160,6 +160,6 @@ pub fn draw(paths: &Paths, data: &ReportData, dir: &Path) -> Figure {
         legend(&side, &rows)
     })?;
     Ok(Some(format!(
-        "{md}Colour = strategy and preset (the same in every figure), line style = vehicle (single-speed solid, three-speed dashed, three-speed-eta93 dotted). The third panel is the lumped ratio ω_m / v of the engaged gear, so both vehicles share its axis; the light dashed lines in the spacing panel are each run's lower bound d_min + h_min v.\n\n"
+        "{md}Colour = strategy and preset (the same in every figure), line style = vehicle (single-speed solid, three-speed dashed, three-speed@eta=0.93 dotted). The third panel is the lumped ratio ω_m / v of the engaged gear, so both vehicles share its axis; the light dashed lines in the spacing panel are each run's lower bound d_min + h_min v.\n\n"
     )))
 }

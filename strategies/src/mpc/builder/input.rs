@@ -68,14 +68,7 @@ mod tests {
         // osqp C symbols collide with this test binary's.
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let veh = Vehicle::load(&root.join("vehicles/three-speed.toml")).unwrap();
-        let lead = LeadPrediction {
-            t0_s: 0.0,
-            dt_s: 0.2,
-            pos_m: vec![30.0; 3],
-            speed_m_s: vec![10.0; 3],
-            sigma_pos_m: vec![0.0; 3],
-            source: "test".into(),
-        };
+        let lead = LeadPrediction::held(0.0, 0.2, 3, 30.0, 10.0, "test");
         let ego = EgoState {
             time_s: 0.0,
             pos_m: 0.0,

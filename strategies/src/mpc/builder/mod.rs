@@ -41,7 +41,7 @@ mod step;
 use super::braking;
 use super::layout::{CycleData, Layout};
 use super::reach::{reach, Limits, Reach};
-use super::settings::{GearForm, MpcSettings};
+use super::settings::{GearForm, MpcOn};
 use crate::milp::{Problem, VarKind};
 use ecoshift_models::strategy::PlanInput;
 use ecoshift_models::Vehicle;
@@ -62,8 +62,6 @@ pub struct MpcProblem {
 pub enum BuildError {
     #[error("bad plan input: {0}")]
     BadInput(String),
-    #[error("bad settings: {0}")]
-    Settings(String),
 }
 
 impl BuildError {
@@ -71,7 +69,6 @@ impl BuildError {
     pub fn stat_key(&self) -> &'static str {
         match self {
             BuildError::BadInput(_) => "bad_input",
-            BuildError::Settings(_) => "bad_settings",
         }
     }
 }
@@ -122,13 +119,14 @@ impl Ctx {
     }
 }
 
-/// Build the cycle's problem. `Err` only for bad input or settings.
-pub fn build(input: &PlanInput<'_>, s: &MpcSettings) -> Result<MpcProblem, BuildError> {
-    s.validate().map_err(BuildError::Settings)?;
+/// Build the cycle's problem. `Err` only for bad input (the settings were
+/// checked once, when they were resolved).
+pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, BuildError> {
     input::check(input)?;
     let veh = input.vehicle;
     let cfg = &veh.config;
-    let (n, dt) = (s.steps(), s.dt_s);
+    let g = s.grid();
+    let (n, dt, spacing) = (g.steps(), g.dt_s(), g.spacing);
     let ng = veh.n_gears();
     let ratios: Vec<f64> = (0..ng).map(|i| veh.ratio(i)).collect();
     let lim = Limits {
@@ -157,7 +155,7 @@ pub fn build(input: &PlanInput<'_>, s: &MpcSettings) -> Result<MpcProblem, Build
         ls.push(v.max(0.0));
         lsig.push(sg.max(0.0));
     }
-    let d_z = lp[n] - 2.0 * s.h_min_s * ls[n];
+    let d_z = lp[n] - 2.0 * spacing.h_min_s * ls[n];
     let braking = match s.lead_brake_m_s2 {
         Some(b_l) => braking::rows(&braking::BrakingInput {
             lead_brake_m_s2: b_l,
@@ -166,8 +164,8 @@ pub fn build(input: &PlanInput<'_>, s: &MpcSettings) -> Result<MpcProblem, Build
             jerk_m_s3: (lim.j_min, lim.j_max),
             a_prev_m_s2: r.a_prev,
             dt_s: dt,
-            d_min_m: s.d_min_m,
-            period_steps: (s.shift_s / dt).round() as usize,
+            d_min_m: spacing.d_min_m,
+            period_steps: (g.period_s() / dt).round() as usize,
             lead_pos_m: lp[0],
             lead_speed_m_s: ls[0],
             v_lb: &r.v_lb,
@@ -279,7 +277,7 @@ fn step_rows(
     cx: &mut Ctx,
     lay: &mut Layout,
     veh: &Vehicle,
-    s: &MpcSettings,
+    s: MpcOn<'_>,
     k: usize,
     r: &Reach,
     bp: &[f64],

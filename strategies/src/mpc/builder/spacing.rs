@@ -9,7 +9,7 @@
 use super::{Ctx, INF, KW};
 use crate::mpc::braking::BrakingRow;
 use crate::mpc::layout::Layout;
-use crate::mpc::settings::MpcSettings;
+use crate::mpc::settings::MpcOn;
 
 /// `lp`, `ls`, `lsig`: the lead's relative position, speed and σ on the grid
 /// k = 0..=N; `d_z` the terminal target.
@@ -17,14 +17,14 @@ use crate::mpc::settings::MpcSettings;
 pub(super) fn rows(
     cx: &mut Ctx,
     lay: &mut Layout,
-    s: &MpcSettings,
+    s: MpcOn<'_>,
     lp: &[f64],
     ls: &[f64],
     lsig: &[f64],
     d_z: f64,
     braking: &[BrakingRow],
 ) {
-    let (n, dt) = (lay.n, s.dt_s);
+    let (n, dt, spacing) = (lay.n, s.grid().dt_s(), s.grid().spacing);
     for k in 1..=n {
         let dmax = s.d_max_m + s.d_max_headway_s * ls[k];
         let smax = cx.var(format!("smax_{k}"), 0.0, INF);
@@ -40,9 +40,9 @@ pub(super) fn rows(
         );
         cx.p.add_row(
             format!("gap_min_{k}"),
-            vec![(lay.d[k], 1.0), (lay.v[k], s.h_min_s), (smin, -1.0)],
+            vec![(lay.d[k], 1.0), (lay.v[k], spacing.h_min_s), (smin, -1.0)],
             -INF,
-            lp[k] - bs - s.d_min_m,
+            lp[k] - bs - spacing.d_min_m,
         );
         cx.p.add_quad(smax, smax, s.w_max);
         cx.p.add_quad(smin, smin, s.w_min);
@@ -104,9 +104,9 @@ mod tests {
         lay.pb = (0..n)
             .map(|k| cx.var(format!("Pb_{k}"), -INF, INF))
             .collect();
-        let s = MpcSettings::default();
+        let s = crate::settings::paper_defaults::<crate::mpc::MpcSettings>();
         let (lp, ls, lsig) = ([30.0, 32.0, 34.0], [10.0; 3], [0.0, 1.0, 2.0]);
-        rows(&mut cx, &mut lay, &s, &lp, &ls, &lsig, 4.0, &[]);
+        rows(&mut cx, &mut lay, s.as_ref(), &lp, &ls, &lsig, 4.0, &[]);
         assert_eq!((lay.smax.len(), lay.smin.len(), cx.p.rows.len()), (2, 2, 4));
         // d_2 + 1.5 v_2 − s_min ≤ 34 − 2 − 5.
         let r = row(&cx.p, "gap_min_2");
@@ -118,6 +118,6 @@ mod tests {
         // w0 (d_N − 4)²: the constant and the linear term.
         assert_eq!(cx.p.c0, s.w0 * 16.0);
         assert_eq!(cx.p.c[lay.d[2]], -8.0 * s.w0);
-        assert_eq!(cx.p.c[lay.pb[1]], s.w1 * s.dt_s * KW);
+        assert_eq!(cx.p.c[lay.pb[1]], s.w1 * s.grid().dt_s() * KW);
     }
 }

@@ -309,15 +309,8 @@ impl Ray<'_> {
     /// ψ(1) − ψ(0) along the ray: the quadratic part plus the change of each
     /// row's penalty σ/2·dist²(w, [l, u]).
     fn full_step_gain(&self) -> f64 {
-        let Ray {
-            curv,
-            slope0,
-            z,
-            ad,
-            sigma,
-            l,
-            u,
-        } = *self;
+        let (z, ad, sigma, l, u) = (self.z, self.ad, self.sigma, self.l, self.u);
+        let (curv, slope0) = (self.curv, self.slope0);
         let dist = |w: f64, i: usize| (l[i] - w).max(w - u[i]).max(0.0);
         let mut gain = 0.5 * curv + slope0;
         for i in 0..z.len() {
