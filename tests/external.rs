@@ -247,15 +247,24 @@ fn settings_are_checked_when_the_experiment_loads() {
     let e = StrategyKind::External
         .build(&toml::Table::new(), &g)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(e.contains("`command`"), "{e}");
     let mut s = controller("gap");
     s.insert("reply_timeout_s".into(), 0.0.into());
-    let e = StrategyKind::External.build(&s, &g).err().unwrap();
+    let e = StrategyKind::External
+        .build(&s, &g)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("`reply_timeout_s`"), "{e}");
     let mut s = controller("gap");
     s.insert("comand".into(), "x".into());
-    let e = StrategyKind::External.build(&s, &g).err().unwrap();
+    let e = StrategyKind::External
+        .build(&s, &g)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("unknown field `comand`"), "{e}");
     // Building starts nothing: the process starts with the run.
     StrategyKind::External

@@ -133,7 +133,7 @@ fn strategies_default_to_the_loop_grid_and_keep_explicit_shorter_coarser_ones() 
     );
     // The MPCs' plan period is the loop's control period: no setting copies it.
     let t: toml::Table = "shift_s = 0.5".parse().unwrap();
-    let e = miqp_settings(&t, &g).unwrap_err();
+    let e = miqp_settings(&t, &g).unwrap_err().to_string();
     assert!(e.contains("unknown field `shift_s`"), "{e}");
     // `external` has no default: its settings must name a command.
     let built_in = || {
@@ -179,11 +179,14 @@ fn settings_without_a_check_before_are_validated_at_load() {
         "[[strategies]]\nkind = \"nmpc\"\nsettings = { mpc = { w1 = -1.0 } }\n",
     )
     .unwrap_err();
-    assert!(e.contains("strategy `nmpc`") && e.contains("`w1`"), "{e}");
+    assert!(
+        e.contains("strategy `nmpc`") && e.contains("field `mpc.w1`"),
+        "{e}"
+    );
     let e = experiment(
         "nmpc-sqp",
         "[[strategies]]\nkind = \"nmpc\"\nsettings = { sqp = { armijo = 2.0 } }\n",
     )
     .unwrap_err();
-    assert!(e.contains("`armijo`"), "{e}");
+    assert!(e.contains("field `sqp.armijo`"), "{e}");
 }

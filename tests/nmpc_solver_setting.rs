@@ -15,10 +15,13 @@ fn ipopt_solver_is_checked_against_the_build() {
     let r = StrategyKind::Nmpc.build(&table(r#"solver = "ipopt""#), &LoopGrid::PAPER);
     match (AVAILABLE, r) {
         (true, r) => assert!(r.is_ok()),
-        (false, Err(e)) => assert!(
-            e.contains("nmpc settings") && e.contains("feature `ipopt`"),
-            "{e}"
-        ),
+        (false, Err(e)) => {
+            let e = e.to_string();
+            assert!(
+                e.contains("nmpc settings") && e.contains("feature `ipopt`"),
+                "{e}"
+            )
+        }
         (false, Ok(_)) => panic!("solver = \"ipopt\" accepted without the feature"),
     }
     assert!(StrategyKind::Nmpc
@@ -27,11 +30,13 @@ fn ipopt_solver_is_checked_against_the_build() {
     let e = StrategyKind::Nmpc
         .build(&table(r#"solver = "knitro""#), &LoopGrid::PAPER)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(e.contains("nmpc settings"), "{e}");
     let e = StrategyKind::RelaxedNmpc
         .build(&table("[nmpc]\nsolver = \"ipopt\""), &LoopGrid::PAPER)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(e.contains("relaxed-nmpc"), "{e}");
 }

@@ -285,7 +285,7 @@ fn check_prediction_errors(exp: &Experiment, path: &Path) -> Result<()> {
                 predictor.name()
             ))
         } else {
-            e.validate().err()
+            e.validate().err().map(|e| e.to_string())
         };
         if let Some(why) = why {
             bail!(

@@ -12,7 +12,7 @@ use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::prediction::Predictor;
 use ecoshift_models::scenario::Scenario;
 use ecoshift_models::strategy::Strategy;
-use ecoshift_models::Vehicle;
+use ecoshift_models::{ModelError, Vehicle};
 use ecoshift_prediction::{
     CfRollout, ConstantAcceleration, ConstantSpeed, Degraded, Oracle, PredictionError, PwConfig,
     UkfPw,
@@ -26,6 +26,7 @@ use ecoshift_strategies::miqp::Miqp;
 use ecoshift_strategies::mpc::MpcSettings;
 use ecoshift_strategies::nmpc::{Nmpc, NmpcSettings, RelaxedNmpc, RelaxedNmpcSettings};
 use ecoshift_strategies::settings::{resolve, Resolved, StrategySettings};
+use ecoshift_strategies::Error as StrategyError;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
@@ -119,9 +120,8 @@ impl StrategyKind {
         self,
         settings: &toml::Table,
         grid: &LoopGrid,
-    ) -> Result<Box<dyn Strategy>, String> {
+    ) -> Result<Box<dyn Strategy>, StrategyError> {
         let name = self.name();
-        let err = |e: String| format!("{name} settings: {e}");
         Ok(match self {
             StrategyKind::Follower => Box::new(Follower::new(on_grid(
                 FollowerSettings::default(),
@@ -154,16 +154,22 @@ impl StrategyKind {
                 let base = match table.remove("base").as_ref().and_then(|v| v.as_str()) {
                     None | Some("coarse") => DpSettings::coarse(),
                     Some("fine") => DpSettings::fine(),
-                    Some(other) => return Err(format!("dp settings: field `base`: expected \"coarse\" or \"fine\", found \"{other}\"")),
+                    Some(other) => {
+                        return Err(StrategyError::setting(
+                            "base",
+                            format!("expected \"coarse\" or \"fine\", found \"{other}\""),
+                        )
+                        .in_strategy(name))
+                    }
                 };
                 Box::new(Dp::new(on_grid(base, &table, grid, name)?))
             }
             StrategyKind::DpMpc => Box::new(
-                DpMpc::new(dp_mpc_settings(settings, grid)?).map_err(|e| err(e.to_string()))?,
+                DpMpc::new(dp_mpc_settings(settings, grid)?).map_err(|e| e.in_strategy(name))?,
             ),
             StrategyKind::External => {
                 let s: ExternalSettings = merged(ExternalSettings::default(), settings, name)?;
-                s.validate().map_err(err)?;
+                s.validate().map_err(|e| e.in_strategy(name))?;
                 Box::new(External::new(s, *grid))
             }
         })
@@ -194,21 +200,18 @@ pub fn read_settings_file(
 pub fn dp_mpc_settings(
     table: &toml::Table,
     grid: &LoopGrid,
-) -> Result<Resolved<DpMpcSettings>, String> {
+) -> Result<Resolved<DpMpcSettings>, StrategyError> {
     let mut table = table.clone();
+    let bad_base = |reason: String| StrategyError::setting("base", reason).in_strategy("dp-mpc");
     let base = match table.remove("base") {
         None => DpMpcSettings::default(),
         Some(toml::Value::String(name)) => DpMpcSettings::preset(&name).ok_or_else(|| {
-            format!(
-                "dp-mpc settings: field `base`: expected one of {:?}, found \"{name}\"",
+            bad_base(format!(
+                "expected one of {:?}, found \"{name}\"",
                 DpMpcSettings::PRESETS
-            )
-        })?,
-        Some(other) => {
-            return Err(format!(
-                "dp-mpc settings: field `base`: expected a preset name, found {other}"
             ))
-        }
+        })?,
+        Some(other) => return Err(bad_base(format!("expected a preset name, found {other}"))),
     };
     on_grid(base, &table, grid, "dp-mpc")
 }
@@ -217,7 +220,7 @@ pub fn dp_mpc_settings(
 pub fn miqp_settings(
     table: &toml::Table,
     grid: &LoopGrid,
-) -> Result<Resolved<MpcSettings>, String> {
+) -> Result<Resolved<MpcSettings>, StrategyError> {
     on_grid(MpcSettings::default(), table, grid, "miqp")
 }
 
@@ -228,10 +231,10 @@ fn on_grid<T: Serialize + DeserializeOwned + StrategySettings>(
     defaults: T,
     overrides: &toml::Table,
     grid: &LoopGrid,
-    what: &str,
-) -> Result<Resolved<T>, String> {
+    what: &'static str,
+) -> Result<Resolved<T>, StrategyError> {
     let s = merged(defaults, overrides, what)?;
-    resolve(s, grid).map_err(|e| format!("{what} settings: {e}"))
+    resolve(s, grid).map_err(|e| e.in_strategy(what))
 }
 
 /// `over` merged into `base`: nested tables key by key, any other value replaces
@@ -253,13 +256,13 @@ pub(crate) fn merge_tables(base: &mut toml::Table, over: &toml::Table) {
 fn merged<T: Serialize + DeserializeOwned>(
     defaults: T,
     overrides: &toml::Table,
-    what: &str,
-) -> Result<T, String> {
-    let mut base = toml::Table::try_from(&defaults).map_err(|e| format!("{what} settings: {e}"))?;
+    what: &'static str,
+) -> Result<T, StrategyError> {
+    // A value of the wrong type or shape: toml's message names the key.
+    let shape = |e: &dyn std::fmt::Display| StrategyError::Shape(e.to_string()).in_strategy(what);
+    let mut base = toml::Table::try_from(&defaults).map_err(|e| shape(&e))?;
     merge_tables(&mut base, overrides);
-    let out: T = toml::Value::Table(base)
-        .try_into()
-        .map_err(|e| format!("{what} settings: {e}"))?;
+    let out: T = toml::Value::Table(base).try_into().map_err(|e| shape(&e))?;
     // Reject keys the settings type silently ignored (typos).
     fn unknown(known: &toml::Table, over: &toml::Table, path: &str) -> Option<String> {
         over.iter().find_map(|(k, v)| match (known.get(k), v) {
@@ -270,9 +273,9 @@ fn merged<T: Serialize + DeserializeOwned>(
             _ => None,
         })
     }
-    let known = toml::Table::try_from(&out).map_err(|e| format!("{what} settings: {e}"))?;
+    let known = toml::Table::try_from(&out).map_err(|e| shape(&e))?;
     match unknown(&known, overrides, "") {
-        Some(k) => Err(format!("{what} settings: unknown field `{k}`")),
+        Some(k) => Err(StrategyError::Shape(format!("unknown field `{k}`")).in_strategy(what)),
         None => Ok(out),
     }
 }
@@ -325,16 +328,16 @@ impl PredictorKind {
         sc: &Scenario,
         error: Option<PredictionError>,
         seed: u64,
-    ) -> Result<Box<dyn Predictor>, String> {
+    ) -> Result<Box<dyn Predictor>, ModelError> {
         match (self, error) {
             (_, None) => Ok(self.build(sc)),
             (PredictorKind::Oracle, Some(e)) => {
                 e.validate()?;
                 Ok(Box::new(Degraded::new(sc.lead.clone(), e, seed, &sc.id)))
             }
-            (other, Some(_)) => Err(format!(
-                "field `prediction_error`: degrades the `oracle` only, not `{}`",
-                other.name()
+            (other, Some(_)) => Err(ModelError::setting(
+                "prediction_error",
+                format!("degrades the `oracle` only, not `{}`", other.name()),
             )),
         }
     }

@@ -21,6 +21,10 @@ pub enum ModelError {
         field: Option<String>,
         what: String,
     },
+    /// A setting (not tied to a file: a strategy's override, a loop value) that
+    /// does not fit; `field` is its dotted path, `what` what was expected.
+    #[error("field `{field}` {what}")]
+    Setting { field: String, what: String },
 }
 
 fn location(line: &Option<usize>, field: &Option<String>) -> String {
@@ -33,6 +37,12 @@ fn location(line: &Option<usize>, field: &Option<String>) -> String {
 }
 
 impl ModelError {
+    pub fn setting(field: impl Into<String>, what: impl Into<String>) -> Self {
+        ModelError::Setting {
+            field: field.into(),
+            what: what.into(),
+        }
+    }
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         ModelError::Io {
             path: path.into(),

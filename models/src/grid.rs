@@ -9,6 +9,7 @@
 //! hold the last predicted lead value; a finer step would interpolate what was
 //! never predicted; a smaller d_min would plan into counted violations).
 
+use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
 
 /// A uniform grid over a horizon [s].
@@ -76,21 +77,27 @@ impl LoopGrid {
     /// A strategy's planning grid against the prediction's: as long at most, and
     /// as fine at least. `fields` name the strategy's horizon and step settings
     /// in the error.
-    pub fn check_planning_grid(&self, fields: [&str; 2], grid: Grid) -> Result<(), String> {
+    pub fn check_planning_grid(&self, fields: [&str; 2], grid: Grid) -> Result<(), ModelError> {
         let p = self.prediction;
         let [horizon, step] = fields;
         if grid.horizon_s > p.horizon_s * (1.0 + 1e-9) {
-            return Err(format!(
-                "field `{horizon}` = {} is longer than the experiment's `loop.horizon_s` = {} \
+            return Err(ModelError::setting(
+                horizon,
+                format!(
+                    "= {} is longer than the experiment's `loop.horizon_s` = {} \
                  (the lead prediction ends there; a strategy may only plan over a shorter horizon)",
-                grid.horizon_s, p.horizon_s
+                    grid.horizon_s, p.horizon_s
+                ),
             ));
         }
         if grid.dt_s < p.dt_s * (1.0 - 1e-9) {
-            return Err(format!(
-                "field `{step}` = {} is finer than the experiment's `loop.prediction_dt_s` = {} \
+            return Err(ModelError::setting(
+                step,
+                format!(
+                    "= {} is finer than the experiment's `loop.prediction_dt_s` = {} \
                  (a strategy may only plan on a coarser grid than the prediction's)",
-                grid.dt_s, p.dt_s
+                    grid.dt_s, p.dt_s
+                ),
             ));
         }
         Ok(())
@@ -98,7 +105,7 @@ impl LoopGrid {
 
     /// A strategy's spacing limits against the experiment's: at least as large.
     /// `table` is where the strategy's `d_min_m` and `h_min_s` sit ("" = top level).
-    pub fn check_spacing(&self, table: &str, s: SpacingLimits) -> Result<(), String> {
+    pub fn check_spacing(&self, table: &str, s: SpacingLimits) -> Result<(), ModelError> {
         let e = self.spacing;
         for (name, mine, loops) in [
             ("d_min_m", s.d_min_m, e.d_min_m),
@@ -106,22 +113,25 @@ impl LoopGrid {
         ] {
             if mine < loops * (1.0 - 1e-9) {
                 let field = field_in(table, name);
-                return Err(format!(
-                    "field `{field}` = {mine} is below the experiment's `loop.{name}` = {loops} \
+                return Err(ModelError::setting(field, format!(
+                    "= {mine} is below the experiment's `loop.{name}` = {loops} \
                      (violations are counted against the experiment's limits; a strategy may only keep a larger spacing)"
-                ));
+                )));
             }
         }
         Ok(())
     }
 
     /// A period that must divide the control period (a DP stage, a plan step).
-    pub fn check_divides_period(&self, field: &str, v: f64) -> Result<(), String> {
+    pub fn check_divides_period(&self, field: &str, v: f64) -> Result<(), ModelError> {
         let k = self.control_period_s / v;
         if !(v > 0.0) || (k - k.round()).abs() > 1e-6 || k.round() < 1.0 {
-            return Err(format!(
-                "field `{field}` = {v} does not divide the experiment's `loop.control_period_s` = {}",
-                self.control_period_s
+            return Err(ModelError::setting(
+                field,
+                format!(
+                    "= {v} does not divide the experiment's `loop.control_period_s` = {}",
+                    self.control_period_s
+                ),
             ));
         }
         Ok(())
@@ -152,7 +162,8 @@ mod tests {
                     dt_s: 0.2,
                 },
             )
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`mpc.horizon_s` = 12") && e.contains("`loop.horizon_s` = 10"));
         let e = g
             .check_planning_grid(
@@ -162,7 +173,8 @@ mod tests {
                     dt_s: 0.1,
                 },
             )
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`mpc.dt_s` = 0.1") && e.contains("`loop.prediction_dt_s` = 0.2"));
         // Shorter and coarser are allowed.
         g.check_planning_grid(
@@ -182,7 +194,7 @@ mod tests {
             d_min_m: 3.0,
             h_min_s: 1.5,
         };
-        let e = g.check_spacing("mpc", small).unwrap_err();
+        let e = g.check_spacing("mpc", small).unwrap_err().to_string();
         assert!(e.contains("`mpc.d_min_m` = 3") && e.contains("`loop.d_min_m` = 5"));
         let large = SpacingLimits {
             d_min_m: 8.0,
@@ -198,6 +210,7 @@ mod tests {
         assert!(g
             .check_divides_period("stage_s", 0.3)
             .unwrap_err()
+            .to_string()
             .contains("`loop.control_period_s` = 1"));
     }
 }

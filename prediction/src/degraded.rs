@@ -22,6 +22,7 @@ use crate::baseline::Oracle;
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor};
 use ecoshift_models::rng::SplitMix64;
 use ecoshift_models::scenario::Trajectory;
+use ecoshift_models::ModelError;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -71,14 +72,17 @@ impl ErrorKind {
 
 impl PredictionError {
     /// Errors name the field (`prediction_error.level`) and the accepted range.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ModelError> {
         let (lo, hi) = self.kind.range();
         if !(self.level.is_finite() && self.level >= lo && self.level <= hi) {
-            return Err(format!(
-                "field `prediction_error.level`: {} level in {} must be a number in [{lo}, {hi}], found {}",
-                self.kind.name(),
-                self.kind.unit(),
-                self.level
+            return Err(ModelError::setting(
+                "prediction_error.level",
+                format!(
+                    "must be a {} level in {} in [{lo}, {hi}], found {}",
+                    self.kind.name(),
+                    self.kind.unit(),
+                    self.level
+                ),
             ));
         }
         Ok(())

@@ -173,7 +173,7 @@ fn levels_out_of_range_are_errors_naming_the_field() {
         (ErrorKind::Delay, 31.0),
         (ErrorKind::Bias, -100.0),
     ] {
-        let e = err(kind, bad).validate().unwrap_err();
+        let e = err(kind, bad).validate().unwrap_err().to_string();
         assert!(
             e.contains("prediction_error.level") && e.contains(kind.name()),
             "{e}"

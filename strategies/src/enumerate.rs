@@ -26,12 +26,13 @@
 //! before solving (`extra["enum_dwell_dropped"]`).
 
 use crate::bnb::{self, BnbStatus, RelaxStatus, RelaxationBackend};
+use crate::error::Error;
 use crate::mpc::shifting::{build_shift_aware, schedule_keeps_dwell};
 use crate::mpc::solution::{base_stats, diagnostics, fallback_plan, plan_from};
 use crate::mpc::solve::relaxation_backend;
 use crate::mpc::solve::PreviousPlan;
-use crate::mpc::{BuildError, MpcProblem, MpcSettings, ShiftMemory};
-use crate::settings::{PlanGrid, Resolved, SettingsError, StrategySettings};
+use crate::mpc::{MpcProblem, MpcSettings, ShiftMemory};
+use crate::settings::{PlanGrid, Resolved, StrategySettings};
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
 use serde::{Deserialize, Serialize};
@@ -86,7 +87,7 @@ pub fn schedules(n: usize, n_gears: usize, engaged: usize, ks: &[usize]) -> Vec<
 pub struct Enum {
     settings: Resolved<EnumSettings>,
     pool: Option<rayon::ThreadPool>,
-    prepared: Option<(f64, Result<MpcProblem, BuildError>)>,
+    prepared: Option<(f64, Result<MpcProblem, Error>)>,
     prev: Option<PreviousPlan>,
     /// The gears commanded so far (for `mpc.gear_change`).
     shifts: ShiftMemory,
@@ -104,24 +105,23 @@ impl EnumSettings {
 }
 
 impl StrategySettings for EnumSettings {
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error> {
         self.mpc.plan_grid_in(g, "mpc")
     }
-    fn validate_on(&self, grid: &PlanGrid) -> Result<(), SettingsError> {
-        let invalid = SettingsError::Invalid;
-        self.mpc
-            .validate()
-            .map_err(|e| invalid(format!("mpc: {e}")))?;
+    fn validate_on(&self, grid: &PlanGrid) -> Result<(), Error> {
+        self.mpc.validate().map_err(|e| e.in_table("mpc"))?;
         if self.threads == 0 {
-            return Err(invalid("field `threads`: expected at least 1".into()));
+            return Err(Error::setting("threads", "expected at least 1"));
         }
         let n = grid.steps();
         match self.shift_steps.iter().flatten().find(|&&k| k >= n) {
-            Some(k) => Err(SettingsError::OffLoop(format!(
-                "field `shift_steps`: step {k} is not inside the horizon of N = {n} steps \
-                 ({} s at {} s)",
-                grid.plan.horizon_s, grid.plan.dt_s
-            ))),
+            Some(k) => Err(Error::setting(
+                "shift_steps",
+                format!(
+                    "step {k} is not inside the horizon of N = {n} steps ({} s at {} s)",
+                    grid.plan.horizon_s, grid.plan.dt_s
+                ),
+            )),
             None => Ok(()),
         }
     }
@@ -146,7 +146,7 @@ impl Enum {
         }
     }
     /// This cycle's problem: the MIQP with the shift rows of `mpc.gear_change`.
-    fn build(&self, input: &PlanInput<'_>) -> Result<MpcProblem, BuildError> {
+    fn build(&self, input: &PlanInput<'_>) -> Result<MpcProblem, Error> {
         let ctx = self.shifts.context(input.ego.time_s, input.ego.gear);
         build_shift_aware(input, self.settings.part(|s| &s.mpc), ctx)
     }

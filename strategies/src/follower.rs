@@ -6,8 +6,9 @@
 //! predicted stop ahead is reacted to within the horizon; only the first control
 //! period is applied by the harness.
 
+use crate::error::Error;
 use crate::settings::{
-    non_negative, or_loop, positive, resolve, PlanGrid, Resolved, SettingsError, StrategySettings,
+    non_negative, or_loop, positive, resolve, PlanGrid, Resolved, StrategySettings,
 };
 use ecoshift_models::grid::{Grid, LoopGrid};
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
@@ -60,7 +61,7 @@ impl Default for FollowerSettings {
 }
 
 impl StrategySettings for FollowerSettings {
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error> {
         let p = g.prediction;
         let plan = Grid {
             horizon_s: or_loop(self.horizon_s, Self::DEFAULT_HORIZON_S.min(p.horizon_s)),
@@ -68,13 +69,15 @@ impl StrategySettings for FollowerSettings {
         };
         positive("horizon_s", plan.horizon_s)?;
         positive("dt_s", plan.dt_s)?;
-        g.check_planning_grid(["horizon_s", "dt_s"], plan)
-            .map_err(SettingsError::OffLoop)?;
+        g.check_planning_grid(["horizon_s", "dt_s"], plan)?;
         if plan.horizon_s < plan.dt_s {
-            return Err(SettingsError::Invalid(format!(
-                "field `horizon_s` = {}: expected at least one step of dt_s = {}",
-                plan.horizon_s, plan.dt_s
-            )));
+            return Err(Error::setting(
+                "horizon_s",
+                format!(
+                    "{} s: expected at least one step of dt_s = {}",
+                    plan.horizon_s, plan.dt_s
+                ),
+            ));
         }
         // Its own headway and jam distance are IDM parameters, not limits it
         // plans to keep: any positive value is its driver's choice.
@@ -85,7 +88,7 @@ impl StrategySettings for FollowerSettings {
         })
     }
 
-    fn validate_on(&self, _: &PlanGrid) -> Result<(), SettingsError> {
+    fn validate_on(&self, _: &PlanGrid) -> Result<(), Error> {
         for (field, v) in [
             ("desired_speed_m_s", self.desired_speed_m_s),
             ("max_accel_m_s2", self.max_accel_m_s2),

@@ -109,7 +109,7 @@ pub struct OaOutcome {
 
 /// Solve `p` with HiGHS. `Err` only for input the translation rejects
 /// (non-convex objective, SOS member with an infinite bound, bad structure).
-pub fn solve(p: &Problem, s: &OaSettings) -> Result<OaOutcome, String> {
+pub fn solve(p: &Problem, s: &OaSettings) -> Result<OaOutcome, crate::error::Error> {
     let start = Instant::now();
     let om = outer_model(p, s.init_eps, s.max_initial_cuts)?;
     let (mut model, cols) = to_highs(&om, s);

@@ -18,6 +18,7 @@
 //! * [`enumerate`]: `enum`, gear-schedule enumeration with exact fixed-gear subproblems.
 //! * [`external`]: `external`, any program as a controller over the JSON-lines
 //!   protocol of `docs/protocol.md`.
+//! * [`error`]: the crate's one error type (bad input only; outcomes are statuses).
 //! * [`settings`]: the one path from a strategy's settings to what it plans
 //!   on (optional overrides of the loop's grid, resolved and checked once).
 //! * [`export`]: instance export (free MPS with SOS/QUADOBJ, CPLEX LP, JSON).
@@ -28,6 +29,7 @@ pub mod bnb;
 pub mod dp;
 pub mod dp_mpc;
 pub mod enumerate;
+pub mod error;
 pub mod export;
 pub mod external;
 pub mod follower;
@@ -39,3 +41,4 @@ pub mod mpc;
 pub mod nmpc;
 pub mod qp;
 pub mod settings;
+pub use error::{Error, Result};

@@ -15,17 +15,18 @@
 //! for bad input (with `extra["bad_input"] = 1`), otherwise the solver's status
 //! (`Infeasible`, `NumericalFailure`, `TimeLimit` without incumbent).
 
+use crate::error::Error;
 use crate::mpc::seeds::ScheduleSeed;
 use crate::mpc::shifting::build_shift_aware;
 use crate::mpc::solution::{base_stats, fallback_plan};
 use crate::mpc::solve::{solve_cycle, warm_starts_seeded, PreviousPlan};
-use crate::mpc::{BuildError, MpcProblem, MpcSettings, ShiftMemory};
+use crate::mpc::{MpcProblem, MpcSettings, ShiftMemory};
 use crate::settings::Resolved;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStatus, Strategy};
 
 pub struct Miqp {
     settings: Resolved<MpcSettings>,
-    prepared: Option<(f64, Result<MpcProblem, BuildError>)>,
+    prepared: Option<(f64, Result<MpcProblem, Error>)>,
     prev: Option<PreviousPlan>,
     /// The gears commanded so far (for `gear_change`'s penalty and dwell).
     shifts: ShiftMemory,
@@ -80,7 +81,7 @@ impl Miqp {
         self.last_outcome = None;
     }
     /// This cycle's problem: the MIQP with the shift rows of `gear_change`.
-    fn build(&self, input: &PlanInput<'_>) -> Result<MpcProblem, BuildError> {
+    fn build(&self, input: &PlanInput<'_>) -> Result<MpcProblem, Error> {
         let ctx = self.shifts.context(input.ego.time_s, input.ego.gear);
         build_shift_aware(input, self.settings.as_ref(), ctx)
     }

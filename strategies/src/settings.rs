@@ -11,22 +11,9 @@
 //! resolved to. Constructors take a `Resolved`, so a strategy never sees
 //! settings that were not checked, and nothing checks them again per cycle.
 
+use crate::error::Error;
 use ecoshift_models::grid::{Grid, LoopGrid, SpacingLimits};
 use std::ops::Deref;
-
-/// Settings that do not fit the loop or hold a bad value; the message names
-/// the field (dotted, inside the strategy's table) and what was expected.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SettingsError {
-    /// An override that departs from the loop the wrong way (longer, finer,
-    /// closer), or a grid the loop cannot run (a stage that does not divide
-    /// the control period).
-    #[error("{0}")]
-    OffLoop(String),
-    /// A value out of its range.
-    #[error("{0}")]
-    Invalid(String),
-}
 
 /// What a strategy's settings resolved to on one loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,12 +45,12 @@ impl PlanGrid {
 pub trait StrategySettings {
     /// The plan grid on loop `g`: the overrides where set, else the loop's,
     /// each explicit one checked against the loop.
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError>;
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error>;
     /// Every other value, on the resolved grid.
-    fn validate_on(&self, grid: &PlanGrid) -> Result<(), SettingsError>;
+    fn validate_on(&self, grid: &PlanGrid) -> Result<(), Error>;
     /// [`resolve`] on the paper's loop ([`LoopGrid::PAPER`]): what tests,
     /// examples and the strategies' `Default` run on.
-    fn on_paper_loop(self) -> Result<Resolved<Self>, SettingsError>
+    fn on_paper_loop(self) -> Result<Resolved<Self>, Error>
     where
         Self: Sized,
     {
@@ -80,10 +67,7 @@ pub struct Resolved<S> {
 }
 
 /// The settings on loop `g`, or the first field that does not fit.
-pub fn resolve<S: StrategySettings>(
-    settings: S,
-    g: &LoopGrid,
-) -> Result<Resolved<S>, SettingsError> {
+pub fn resolve<S: StrategySettings>(settings: S, g: &LoopGrid) -> Result<Resolved<S>, Error> {
     let grid = settings.plan_grid(g)?;
     settings.validate_on(&grid)?;
     Ok(Resolved { settings, grid })
@@ -140,7 +124,7 @@ pub(crate) fn planning_grid(
     prefix: &str,
     [horizon, step]: [(&str, Option<f64>); 2],
     [d_min, h_min]: [Option<f64>; 2],
-) -> Result<PlanGrid, SettingsError> {
+) -> Result<PlanGrid, Error> {
     use ecoshift_models::grid::field_in;
     let plan = Grid {
         horizon_s: or_loop(horizon.1, g.prediction.horizon_s),
@@ -149,8 +133,7 @@ pub(crate) fn planning_grid(
     g.check_planning_grid(
         [&field_in(prefix, horizon.0), &field_in(prefix, step.0)],
         plan,
-    )
-    .map_err(SettingsError::OffLoop)?;
+    )?;
     let spacing = spacing_on(g, prefix, [d_min, h_min])?;
     Ok(PlanGrid {
         plan,
@@ -164,35 +147,36 @@ pub(crate) fn spacing_on(
     g: &LoopGrid,
     prefix: &str,
     [d_min, h_min]: [Option<f64>; 2],
-) -> Result<SpacingLimits, SettingsError> {
+) -> Result<SpacingLimits, Error> {
     let spacing = SpacingLimits {
         d_min_m: or_loop(d_min, g.spacing.d_min_m),
         h_min_s: or_loop(h_min, g.spacing.h_min_s),
     };
-    g.check_spacing(prefix, spacing)
-        .map_err(SettingsError::OffLoop)?;
+    g.check_spacing(prefix, spacing)?;
     Ok(spacing)
 }
 
-/// `Err(Invalid)` naming `field` unless `v` is finite and positive.
-pub(crate) fn positive(field: &str, v: f64) -> Result<(), SettingsError> {
+/// `Err(Setting)` naming `field` unless `v` is finite and positive.
+pub(crate) fn positive(field: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(SettingsError::Invalid(format!(
-            "field `{field}`: expected a positive number, found {v}"
-        )))
+        Err(Error::setting(
+            field,
+            format!("expected a positive number, found {v}"),
+        ))
     }
 }
 
-/// `Err(Invalid)` naming `field` unless `v` is finite and ≥ 0.
-pub(crate) fn non_negative(field: &str, v: f64) -> Result<(), SettingsError> {
+/// `Err(Setting)` naming `field` unless `v` is finite and ≥ 0.
+pub(crate) fn non_negative(field: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(SettingsError::Invalid(format!(
-            "field `{field}`: expected a number >= 0, found {v}"
-        )))
+        Err(Error::setting(
+            field,
+            format!("expected a number >= 0, found {v}"),
+        ))
     }
 }
 

@@ -134,7 +134,7 @@ fn bad_input_is_an_error_naming_the_culprit() {
     p.add_quad(x, x, 1.0);
     p.add_quad(y, y, 1.0);
     p.add_quad(x, y, 3.0); // [[2, 3], [3, 2]] is indefinite
-    let e = outer_model(&p, 1e-3, 50).unwrap_err();
+    let e = outer_model(&p, 1e-3, 50).unwrap_err().to_string();
     assert!(
         e.contains("not convex") && (e.contains("x") || e.contains("y")),
         "{e}"
@@ -164,7 +164,7 @@ fn bad_input_is_an_error_naming_the_culprit() {
 
     let mut p = with_set(SosKind::Sos2, 0.0, 1.0, false);
     p.vars[2].ub = f64::INFINITY;
-    let e = outer_model(&p, 1e-3, 50).unwrap_err();
+    let e = outer_model(&p, 1e-3, 50).unwrap_err().to_string();
     assert!(e.contains("s_") && e.contains("m2"), "{e}");
     assert!(outer_model(&p, 0.0, 50).is_err());
 }

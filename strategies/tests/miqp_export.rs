@@ -86,7 +86,7 @@ fn bad_instance_file_names_the_place() {
     let dir = tmp.path().to_path_buf();
     let p = dir.join("bad.json");
     std::fs::write(&p, "{\n \"format_version\": 1,\n \"meta\": 3 }").unwrap();
-    let e = read_instance(&p).unwrap_err();
+    let e = read_instance(&p).unwrap_err().to_string();
     assert!(e.contains("bad.json:3:"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -324,10 +324,10 @@ fn bad_shift_settings_name_the_field() {
     }
     let mut n = ecoshift_strategies::nmpc::NmpcSettings::default();
     n.mpc.gear_change.penalty_j = 100.0;
-    let e = n.validate().unwrap_err();
+    let e = n.validate().unwrap_err().to_string();
     assert!(e.contains("mpc.gear_change"), "{e}");
     let mut r = ecoshift_strategies::nmpc::RelaxedNmpcSettings::default();
     r.shift_penalty_j = -5.0;
-    let e = r.validate().unwrap_err();
+    let e = r.validate().unwrap_err().to_string();
     assert!(e.contains("shift_penalty_j"), "{e}");
 }

@@ -16,7 +16,7 @@ fn choosing_ipopt_is_validated_against_the_build() {
     };
     match (ipopt::AVAILABLE, s.validate()) {
         (true, r) => assert!(r.is_ok(), "{r:?}"),
-        (false, Err(e)) => assert!(e.contains("feature `ipopt`"), "{e}"),
+        (false, Err(e)) => assert!(e.to_string().contains("feature `ipopt`"), "{e}"),
         (false, Ok(())) => panic!("ipopt accepted in a build without the feature"),
     }
     assert!(NmpcSettings::default().validate().is_ok());

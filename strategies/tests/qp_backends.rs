@@ -68,10 +68,10 @@ per_backend! {
     rejects_bad_data_with_a_message: |kind: QpBackendKind| {
         let mut d = small();
         d.q[1] = f64::NAN;
-        assert!(kind.setup(&d, &QpOptions::default()).err().unwrap().contains("q"));
+        assert!(kind.setup(&d, &QpOptions::default()).err().unwrap().to_string().contains("q"));
         let mut d = small();
         d.l[1] = 3.0; // l > u
-        assert!(kind.setup(&d, &QpOptions::default()).err().unwrap().contains("row 1"));
+        assert!(kind.setup(&d, &QpOptions::default()).err().unwrap().to_string().contains("row 1"));
         let mut b = kind.setup(&small(), &QpOptions::default()).unwrap();
         assert!(b.update_bounds(&[0.0], &[1.0]).is_err());
     };

@@ -122,7 +122,10 @@ impl GateFile {
 
 impl GateConfig {
     /// A fresh strategy; `for_instructions` merges the `instructions` table over `settings`.
-    pub fn build(&self, for_instructions: bool) -> Result<Box<dyn Strategy>, String> {
+    pub fn build(
+        &self,
+        for_instructions: bool,
+    ) -> Result<Box<dyn Strategy>, ecoshift_strategies::Error> {
         let mut table = self.settings.clone();
         if for_instructions {
             if let Some(over) = &self.instructions {

@@ -17,6 +17,7 @@
 //! relaxation that fails numerically is retried with a wider box, then with
 //! Clarabel's reduced tolerances (and the correspondingly larger margin).
 
+use crate::error::Error;
 use crate::milp::Problem;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -114,7 +115,7 @@ pub struct ClarabelBackend {
 impl ClarabelBackend {
     /// Build the solver for `p`. Every variable that branching may change must
     /// have finite bounds in `p` (otherwise it has no bound row to update).
-    pub fn new(p: &Problem, opts: ClarabelOptions) -> Result<Self, String> {
+    pub fn new(p: &Problem, opts: ClarabelOptions) -> Result<Self, Error> {
         p.validate()?;
         let n = p.n_vars();
         let (mut ii, mut jj, mut vv, mut b) = (vec![], vec![], vec![], vec![]);
@@ -193,9 +194,9 @@ impl ClarabelBackend {
             .iterative_refinement_max_iter(opts.refine_max_iter)
             .iterative_refinement_reltol(opts.refine_reltol)
             .build()
-            .map_err(|e| format!("clarabel settings: {e:?}"))?;
+            .map_err(|e| Error::solver("clarabel", format!("settings: {e:?}")))?;
         let solver = DefaultSolver::new(&pm, &p.c, &a, &b, &cones, settings.clone())
-            .map_err(|e| format!("clarabel setup: {e}"))?;
+            .map_err(|e| Error::solver("clarabel", format!("setup: {e}")))?;
         Ok(ClarabelBackend {
             solver,
             settings,

@@ -51,7 +51,11 @@ pub fn qp_data_of(p: &Problem) -> (QpData, RowSplit) {
 }
 
 impl QpRelaxation {
-    pub fn new(p: &Problem, kind: QpBackendKind, opts: &QpOptions) -> Result<Self, String> {
+    pub fn new(
+        p: &Problem,
+        kind: QpBackendKind,
+        opts: &QpOptions,
+    ) -> Result<Self, crate::error::Error> {
         p.validate()?;
         let (data, split) = qp_data_of(p);
         let backend = kind.setup(&data, opts)?;
@@ -83,7 +87,7 @@ impl RelaxationBackend for QpRelaxation {
             detail,
         };
         if let Err(e) = self.backend.update_bounds(&self.data.l, &self.data.u) {
-            return fail(e, 0);
+            return fail(e.to_string(), 0);
         }
         let s = self.backend.solve(time_left_s);
         match s.status {

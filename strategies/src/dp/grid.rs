@@ -25,7 +25,8 @@
 //! grid can also be limited to the speeds reachable from the start
 //! ([`StateGrid::limit_to_reachable`]), which removes no feasible trajectory.
 
-use super::settings::{DpError, DpSettings};
+use super::settings::DpSettings;
+use crate::error::Error;
 use crate::settings::Resolved;
 use ecoshift_models::grid::Grid;
 use ecoshift_models::prediction::LeadPrediction;
@@ -185,12 +186,12 @@ impl StateGrid {
         end_time_s: f64,
         start_pos_m: f64,
         start_speed_m_s: f64,
-    ) -> Result<StateGrid, DpError> {
+    ) -> Result<StateGrid, Error> {
         if lead.is_empty() {
-            return Err(DpError::Scenario("the lead trajectory is empty".into()));
+            return Err(Error::Scenario("the lead trajectory is empty".into()));
         }
         if end_time_s.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
-            return Err(DpError::Scenario(format!(
+            return Err(Error::Scenario(format!(
                 "end time {end_time_s} s is not after the start {t0} s"
             )));
         }
@@ -206,10 +207,10 @@ impl StateGrid {
         let off_min = (lim.accel_min_m_s2 * stage / dv - 1e-9).ceil() as i64;
         let off_max = (lim.accel_max_m_s2 * stage / dv + 1e-9).floor() as i64;
         if off_max < off_min {
-            return Err(DpError::Setting {
-                field: "speed_step_m_s",
-                reason: "no speed step is reachable within the acceleration bounds".into(),
-            });
+            return Err(Error::setting(
+                "speed_step_m_s",
+                "no speed step is reachable within the acceleration bounds",
+            ));
         }
         let lead_sub: Vec<f64> = (0..=n_stages * substeps)
             .map(|n| lead.pos(t0 + n as f64 * sub_dt))
@@ -220,7 +221,7 @@ impl StateGrid {
             .collect();
         let s_start = settings.excess_gap_m(lead.pos(t0) - start_pos_m, start_speed_m_s.max(0.0));
         if !s_start.is_finite() {
-            return Err(DpError::Scenario(
+            return Err(Error::Scenario(
                 "the start gap is not a finite number".into(),
             ));
         }

@@ -33,8 +33,9 @@ pub mod settings;
 pub mod stage_cost;
 mod strategy;
 
+use crate::error::Error;
 use crate::settings::Resolved;
-pub use settings::{DpError, DpSettings, Terminal};
+pub use settings::{DpSettings, Terminal};
 pub use strategy::Dp;
 
 use backward::Values;
@@ -150,7 +151,7 @@ impl DpSolution {
         lead: &Trajectory,
         end_time_s: f64,
         start: EgoState,
-    ) -> Result<DpSolution, DpError> {
+    ) -> Result<DpSolution, Error> {
         let grid = StateGrid::new(
             settings,
             vehicle,

@@ -6,21 +6,12 @@
 //! documented speed-dependent ceiling d_max(v) = max(d_max, d_min + h_min v + min_band)
 //! as a *hard* upper bound; the lower bound is always hard.
 
+use crate::error::Error;
 use crate::settings::{
-    non_negative, or_loop, positive, spacing_on, PlanGrid, Resolved, SettingsError,
-    StrategySettings,
+    non_negative, or_loop, positive, spacing_on, PlanGrid, Resolved, StrategySettings,
 };
 use ecoshift_models::grid::{Grid, LoopGrid};
 use serde::{Deserialize, Serialize};
-
-/// Bad settings (or a bad scenario) given to the DP; solver outcomes are statuses.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum DpError {
-    #[error("dp setting `{field}`: {reason}")]
-    Setting { field: &'static str, reason: String },
-    #[error("dp scenario: {0}")]
-    Scenario(String),
-}
 
 /// What the trip's final state must satisfy (besides the spacing band).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -123,27 +114,8 @@ impl DpSettings {
 
     /// Check every value but the grid's and spacing's (which resolving on a
     /// loop checks: [`StrategySettings`]).
-    pub fn validate(&self) -> Result<(), DpError> {
-        let pos = |field: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(DpError::Setting {
-                    field,
-                    reason: format!("expected a positive number, found {v}"),
-                })
-            }
-        };
-        let nonneg = |field: &'static str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(DpError::Setting {
-                    field,
-                    reason: format!("expected a number >= 0, found {v}"),
-                })
-            }
-        };
+    pub fn validate(&self) -> Result<(), Error> {
+        let (pos, nonneg) = (positive, non_negative);
         pos("stage_s", self.stage_s)?;
         pos("speed_step_m_s", self.speed_step_m_s)?;
         pos("d_max_m", self.d_max_m)?;
@@ -166,22 +138,21 @@ impl DpSettings {
 /// A DP's stages on loop `g`: each a whole number of plant steps (its cost
 /// integrates the plant at the plant's own step: any other step would measure
 /// a different energy than the plant does) that divides the control period.
-pub(crate) fn check_stage(g: &LoopGrid, field: &str, stage_s: f64) -> Result<(), SettingsError> {
+pub(crate) fn check_stage(g: &LoopGrid, field: &str, stage_s: f64) -> Result<(), Error> {
     positive(field, stage_s)?;
     if !crate::settings::whole(stage_s / g.plant_dt_s) {
-        return Err(SettingsError::OffLoop(format!(
+        return Err(Error::OffLoop(format!(
             "field `{field}` = {stage_s}: expected a whole multiple of the experiment's \
              `loop.plant_dt_s` = {}",
             g.plant_dt_s
         )));
     }
-    g.check_divides_period(field, stage_s)
-        .map_err(SettingsError::OffLoop)
+    Ok(g.check_divides_period(field, stage_s)?)
 }
 
 impl StrategySettings for DpSettings {
     /// The plan is `plan_horizon_s` at the stage step; its spacing at least the loop's.
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error> {
         check_stage(g, "stage_s", self.stage_s)?;
         let spacing = spacing_on(g, "", [self.d_min_m, self.h_min_s])?;
         non_negative("d_min_m", spacing.d_min_m)?;
@@ -195,14 +166,12 @@ impl StrategySettings for DpSettings {
             on: *g,
         })
     }
-    fn validate_on(&self, grid: &PlanGrid) -> Result<(), SettingsError> {
-        self.validate()
-            .map_err(|e| SettingsError::Invalid(e.to_string()))?;
+    fn validate_on(&self, grid: &PlanGrid) -> Result<(), Error> {
+        self.validate()?;
         if self.d_max_m <= grid.spacing.d_min_m && self.min_band_m <= 0.0 {
-            return Err(SettingsError::Invalid(
-                "field `d_max_m`: the spacing band is empty at every speed (d_max <= d_min, \
-                 min_band 0)"
-                    .into(),
+            return Err(Error::setting(
+                "d_max_m",
+                "the spacing band is empty at every speed (d_max <= d_min, min_band 0)",
             ));
         }
         Ok(())

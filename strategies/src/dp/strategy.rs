@@ -2,7 +2,8 @@
 //! oracle scenario) and answers every call with a closed-loop policy lookup at the
 //! actual ego state, rolled out over the plan horizon.
 
-use super::{DpError, DpSettings, DpSolution};
+use super::{DpSettings, DpSolution};
+use crate::error::Error;
 use crate::settings::Resolved;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
 use std::time::Instant;
@@ -11,7 +12,7 @@ pub struct Dp {
     settings: Resolved<DpSettings>,
     solution: Option<DpSolution>,
     /// Why the solve could not be done (bad scenario), reported in every plan.
-    error: Option<DpError>,
+    error: Option<Error>,
     solve_time_s: f64,
     /// The (scenario id, vehicle name, start time) the solution is for: a reused
     /// `Dp` re-solves when any of them changes.
@@ -38,7 +39,7 @@ impl Dp {
         self.solution.as_ref()
     }
     /// Why the trip could not be solved, if it could not.
-    pub fn error(&self) -> Option<&DpError> {
+    pub fn error(&self) -> Option<&Error> {
         self.error.as_ref()
     }
 

@@ -29,7 +29,8 @@
 
 pub mod settings;
 
-pub use settings::{DpMpcError, DpMpcSettings};
+use crate::error::Error;
+pub use settings::DpMpcSettings;
 
 use crate::dp::backward::{terminal_stage, Values};
 use crate::dp::grid::{LeadPath, PredictedLead, StateGrid};
@@ -112,19 +113,14 @@ fn bad_input(input: &PlanInput<'_>) -> Option<String> {
 }
 
 impl DpMpc {
-    pub fn new(settings: Resolved<DpMpcSettings>) -> Result<DpMpc, DpMpcError> {
+    pub fn new(settings: Resolved<DpMpcSettings>) -> Result<DpMpc, Error> {
         let strict = settings.dp_settings(settings.grid());
         let relaxed = DpSettings {
             terminal: Terminal::FREE,
             min_band_m: strict.min_band_m + settings.relaxed_extra_band_m,
             ..strict.clone()
         };
-        let on = |s: DpSettings| {
-            resolve(s, &settings.grid().on).map_err(|e| DpMpcError::Setting {
-                field: "settings",
-                reason: e.to_string(),
-            })
-        };
+        let on = |s: DpSettings| resolve(s, &settings.grid().on);
         Ok(DpMpc {
             dp: on(strict)?,
             relaxed: on(relaxed)?,

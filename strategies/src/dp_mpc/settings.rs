@@ -15,16 +15,10 @@
 use crate::dp::settings::check_stage;
 use crate::dp::stage_cost::StageCost;
 use crate::dp::{DpSettings, Terminal};
-use crate::settings::{or_loop, spacing_on, whole, PlanGrid, SettingsError, StrategySettings};
+use crate::error::Error;
+use crate::settings::{or_loop, spacing_on, whole, PlanGrid, StrategySettings};
 use ecoshift_models::grid::{Grid, LoopGrid};
 use serde::{Deserialize, Serialize};
-
-/// Bad `dp-mpc` settings; the error names the field.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum DpMpcError {
-    #[error("dp-mpc setting `{field}`: {reason}")]
-    Setting { field: &'static str, reason: String },
-}
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DpMpcSettings {
@@ -172,39 +166,17 @@ impl DpMpcSettings {
     }
 
     /// Every value but the grid's, on the grid these settings resolved to.
-    pub fn validate(&self, grid: &PlanGrid) -> Result<(), DpMpcError> {
-        use crate::dp::DpError;
+    pub fn validate(&self, grid: &PlanGrid) -> Result<(), Error> {
+        // The DP's own checks, named by this table's fields.
         self.dp_settings(grid).validate().map_err(|e| match e {
-            DpError::Setting { field, reason } => DpMpcError::Setting {
-                field: if field == "plan_horizon_s" {
-                    "horizon_s"
-                } else {
-                    field
-                },
-                reason,
-            },
-            DpError::Scenario(reason) => DpMpcError::Setting {
-                field: "settings",
-                reason,
-            },
+            Error::Setting { field, reason } if field == "plan_horizon_s" => {
+                Error::setting("horizon_s", reason)
+            }
+            e => e,
         })?;
-        let bad = |field: &'static str, reason: String| Err(DpMpcError::Setting { field, reason });
-        if !(self.beta.is_finite() && self.beta >= 0.0) {
-            return bad(
-                "beta",
-                format!("expected a number >= 0, found {}", self.beta),
-            );
-        }
-        if !(self.terminal_distance_weight.is_finite() && self.terminal_distance_weight >= 0.0) {
-            return bad(
-                "terminal_distance_weight",
-                format!(
-                    "expected a number >= 0, found {}",
-                    self.terminal_distance_weight
-                ),
-            );
-        }
         for (field, v) in [
+            ("beta", self.beta),
+            ("terminal_distance_weight", self.terminal_distance_weight),
             (
                 "terminal_kinetic_price_below",
                 self.terminal_kinetic_price_below,
@@ -213,31 +185,11 @@ impl DpMpcSettings {
                 "terminal_kinetic_price_above",
                 self.terminal_kinetic_price_above,
             ),
+            ("accel_weight", self.accel_weight),
+            ("soc_rebuild_tol", self.soc_rebuild_tol),
+            ("relaxed_extra_band_m", self.relaxed_extra_band_m),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(field, format!("expected a number >= 0, found {v}"));
-            }
-        }
-        if !(self.accel_weight.is_finite() && self.accel_weight >= 0.0) {
-            return bad(
-                "accel_weight",
-                format!("expected a number >= 0, found {}", self.accel_weight),
-            );
-        }
-        if !(self.soc_rebuild_tol.is_finite() && self.soc_rebuild_tol >= 0.0) {
-            return bad(
-                "soc_rebuild_tol",
-                format!("expected a number >= 0, found {}", self.soc_rebuild_tol),
-            );
-        }
-        if !(self.relaxed_extra_band_m.is_finite() && self.relaxed_extra_band_m >= 0.0) {
-            return bad(
-                "relaxed_extra_band_m",
-                format!(
-                    "expected a number >= 0, found {}",
-                    self.relaxed_extra_band_m
-                ),
-            );
+            crate::settings::non_negative(field, v)?;
         }
         Ok(())
     }
@@ -245,7 +197,7 @@ impl DpMpcSettings {
 
 impl StrategySettings for DpMpcSettings {
     /// The plan is the horizon at `plan_dt_s`; the stages sample the prediction.
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error> {
         let horizon_s = or_loop(self.horizon_s, g.prediction.horizon_s);
         check_stage(g, "stage_s", self.stage_s)?;
         g.check_planning_grid(
@@ -254,21 +206,26 @@ impl StrategySettings for DpMpcSettings {
                 horizon_s,
                 dt_s: self.stage_s,
             },
-        )
-        .map_err(SettingsError::OffLoop)?;
+        )?;
         if !whole(horizon_s / self.stage_s) {
-            return Err(SettingsError::OffLoop(format!(
-                "field `horizon_s`: expected a whole number of stages of stage_s = {} s, found {} s",
-                self.stage_s, horizon_s
-            )));
+            return Err(Error::setting(
+                "horizon_s",
+                format!(
+                    "expected a whole number of stages of stage_s = {} s, found {} s",
+                    self.stage_s, horizon_s
+                ),
+            ));
         }
         let plan_dt_s = or_loop(self.plan_dt_s, g.prediction.dt_s);
         crate::settings::positive("plan_dt_s", plan_dt_s)?;
         if !whole(self.stage_s / plan_dt_s) {
-            return Err(SettingsError::OffLoop(format!(
-                "field `plan_dt_s`: expected a step that divides stage_s = {} s, found {} s",
-                self.stage_s, plan_dt_s
-            )));
+            return Err(Error::setting(
+                "plan_dt_s",
+                format!(
+                    "expected a step that divides stage_s = {} s, found {} s",
+                    self.stage_s, plan_dt_s
+                ),
+            ));
         }
         Ok(PlanGrid {
             plan: Grid {
@@ -279,8 +236,7 @@ impl StrategySettings for DpMpcSettings {
             on: *g,
         })
     }
-    fn validate_on(&self, grid: &PlanGrid) -> Result<(), SettingsError> {
+    fn validate_on(&self, grid: &PlanGrid) -> Result<(), Error> {
         self.validate(grid)
-            .map_err(|e| SettingsError::Invalid(e.to_string()))
     }
 }

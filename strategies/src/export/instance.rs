@@ -3,6 +3,7 @@
 //! JSON values: numbers are numbers.
 //! `.ci/scip_check.py` reads `ours` from it to compare with SCIP.
 
+use crate::error::Error;
 use crate::milp::Problem;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -47,24 +48,27 @@ impl Instance {
     }
 }
 
-pub fn write_instance(path: &Path, inst: &Instance) -> Result<(), String> {
-    let text = serde_json::to_string(inst).map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+pub fn write_instance(path: &Path, inst: &Instance) -> Result<(), Error> {
+    let text = serde_json::to_string(inst).map_err(|e| Error::file(path, e))?;
+    std::fs::write(path, text).map_err(|e| Error::file(path, e))
 }
 
-pub fn read_instance(path: &Path) -> Result<Instance, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let inst: Instance = serde_json::from_str(&text)
-        .map_err(|e| format!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?;
+pub fn read_instance(path: &Path) -> Result<Instance, Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::file(path, e))?;
+    let inst: Instance = serde_json::from_str(&text).map_err(|e| Error::File {
+        path: path.into(),
+        line: Some(e.line()),
+        reason: format!("column {}: {e}", e.column()),
+    })?;
     if !READABLE_VERSIONS.contains(&inst.format_version) {
-        return Err(format!(
-            "{}: format_version {} (expected 1 to {FORMAT_VERSION})",
-            path.display(),
-            inst.format_version
+        return Err(Error::file(
+            path,
+            format!(
+                "field `format_version`: expected 1 to {FORMAT_VERSION}, found {}",
+                inst.format_version
+            ),
         ));
     }
-    inst.problem
-        .validate()
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+    inst.problem.validate().map_err(|e| Error::file(path, e))?;
     Ok(inst)
 }

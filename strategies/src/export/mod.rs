@@ -69,16 +69,16 @@ pub fn export_files(
     dir: &std::path::Path,
     stem: &str,
     inst: &Instance,
-) -> Result<Vec<std::path::PathBuf>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+) -> Result<Vec<std::path::PathBuf>, crate::error::Error> {
+    use crate::error::Error;
+    std::fs::create_dir_all(dir).map_err(|e| Error::file(dir, e))?;
     let paths = [
         dir.join(format!("{stem}.mps")),
         dir.join(format!("{stem}.lp")),
         dir.join(format!("{stem}.json")),
     ];
-    let write = |p: &std::path::Path, s: String| {
-        std::fs::write(p, s).map_err(|e| format!("{}: {e}", p.display()))
-    };
+    let write =
+        |p: &std::path::Path, s: String| std::fs::write(p, s).map_err(|e| Error::file(p, e));
     write(&paths[0], write_mps(&inst.problem))?;
     write(&paths[1], write_lp(&inst.problem))?;
     write_instance(&paths[2], inst)?;

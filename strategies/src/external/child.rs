@@ -3,6 +3,7 @@
 //! not hang the run) and so a chatty stderr can never fill its pipe and block
 //! the child.
 
+use crate::error::Error;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::PathBuf;
 use std::process::{ChildStdin, Command, ExitStatus, Stdio};
@@ -40,7 +41,7 @@ impl ControllerProcess {
         argv: &[String],
         cwd: Option<&PathBuf>,
         env: &std::collections::BTreeMap<String, String>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, Error> {
         let command = argv.join(" ");
         let mut cmd = Command::new(&argv[0]);
         cmd.args(&argv[1..])
@@ -53,7 +54,9 @@ impl ControllerProcess {
         }
         let mut child = cmd.spawn().map_err(|e| {
             let wd = cwd.map_or_else(|| ".".into(), |d| d.display().to_string());
-            format!("controller `{command}` could not be started (working directory {wd}): {e}")
+            Error::External(format!(
+                "controller `{command}` could not be started (working directory {wd}): {e}"
+            ))
         })?;
         let stdin = child.stdin.take();
         let stdout = child.stdout.take().expect("stdout is piped");
@@ -106,16 +109,16 @@ impl ControllerProcess {
     }
 
     /// Write one line (a `\n` is appended) and flush.
-    pub fn send(&mut self, line: &str) -> Result<(), String> {
+    pub fn send(&mut self, line: &str) -> Result<(), Error> {
         let stdin = self
             .stdin
             .as_mut()
-            .ok_or_else(|| "its stdin is closed".to_owned())?;
+            .ok_or_else(|| Error::External("its stdin is closed".into()))?;
         stdin
             .write_all(line.as_bytes())
             .and_then(|()| stdin.write_all(b"\n"))
             .and_then(|()| stdin.flush())
-            .map_err(|e| format!("writing to its stdin failed ({e})"))
+            .map_err(|e| Error::External(format!("writing to its stdin failed ({e})")))
     }
 
     pub fn recv(&mut self, timeout: Duration) -> Received {

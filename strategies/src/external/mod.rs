@@ -14,6 +14,7 @@
 pub mod child;
 pub mod protocol;
 
+use crate::error::Error;
 use child::{ControllerProcess, Received};
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::strategy::{over_budget, Artifact, Plan, PlanInput, Strategy};
@@ -60,20 +61,21 @@ impl Default for ExternalSettings {
 }
 
 impl ExternalSettings {
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Error> {
         if self.command.is_empty() || self.command[0].is_empty() {
-            return Err(
-                "field `command`: expected the controller's argv, e.g. [\"python3\", \"ctrl.py\"]"
-                    .into(),
-            );
+            return Err(Error::setting(
+                "command",
+                "expected the controller's argv, e.g. [\"python3\", \"ctrl.py\"]",
+            ));
         }
         for (field, v) in [
             ("reply_timeout_s", self.reply_timeout_s),
             ("start_timeout_s", self.start_timeout_s),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "field `{field}`: expected a positive number of seconds, found {v}"
+                return Err(Error::setting(
+                    field,
+                    format!("expected a positive number of seconds, found {v}"),
                 ));
             }
         }
@@ -150,34 +152,47 @@ impl External {
         msg: &ToController<'_>,
         timeout: f64,
         at: &str,
-    ) -> Result<FromController, String> {
-        let line = serde_json::to_string(msg).map_err(|e| format!("{at}: cannot encode: {e}"))?;
+    ) -> Result<FromController, Error> {
+        let line = serde_json::to_string(msg)
+            .map_err(|e| Error::External(format!("{at}: cannot encode: {e}")))?;
         self.log("to-controller", &line);
-        let p = self.process.as_mut().ok_or("not running")?;
-        p.send(&line).map_err(|e| format!("{at}: {e}"))?;
+        let p = self
+            .process
+            .as_mut()
+            .ok_or_else(|| Error::External("not running".into()))?;
+        p.send(&line)
+            .map_err(|e| Error::External(format!("{at}: {e}")))?;
         let reply = match p.recv(Duration::from_secs_f64(timeout)) {
             Received::Line(l) => l,
-            Received::Timeout => return Err(format!("{at}: no reply within {timeout} s (hung?)")),
+            Received::Timeout => {
+                return Err(Error::External(format!(
+                    "{at}: no reply within {timeout} s (hung?)"
+                )))
+            }
             Received::Closed(why) => {
                 let status = p.exited_within(Duration::from_millis(500));
                 let how = status.map_or("is still running".into(), |s| format!("exited ({s})"));
-                return Err(format!("{at}: {why} before replying; the process {how}"));
+                return Err(Error::External(format!(
+                    "{at}: {why} before replying; the process {how}"
+                )));
             }
         };
         self.log("from-controller", &reply);
         let parsed: FromController = serde_json::from_str(&reply).map_err(|e| {
             let shown: String = reply.chars().take(200).collect();
-            format!(
+            Error::External(format!(
                 "{at}: the reply is not a message of protocol {PROTOCOL_VERSION} ({e}): {shown}"
-            )
+            ))
         })?;
         if let FromController::Error { message } = &parsed {
-            return Err(format!("{at}: the controller reported an error: {message}"));
+            return Err(Error::External(format!(
+                "{at}: the controller reported an error: {message}"
+            )));
         }
         Ok(parsed)
     }
 
-    fn start(&mut self, vehicle: &Vehicle, budget_s: f64) -> Result<(), String> {
+    fn start(&mut self, vehicle: &Vehicle, budget_s: f64) -> Result<(), Error> {
         let s = &self.settings;
         self.process = Some(ControllerProcess::spawn(
             &s.command,
@@ -206,10 +221,12 @@ impl External {
                 }));
                 Ok(())
             }
-            FromController::Ready { protocol, .. } => Err(format!(
+            FromController::Ready { protocol, .. } => Err(Error::External(format!(
                 "hello: the controller speaks protocol {protocol}, the harness {PROTOCOL_VERSION}"
-            )),
-            other => Err(format!("hello: expected `ready`, got {other:?}")),
+            ))),
+            other => Err(Error::External(format!(
+                "hello: expected `ready`, got {other:?}"
+            ))),
         }
     }
 }
@@ -217,7 +234,7 @@ impl External {
 impl Strategy for External {
     fn begin(&mut self, vehicle: &Vehicle, time_limit_s: f64) {
         if let Err(e) = self.start(vehicle, time_limit_s) {
-            self.set_fault(e);
+            self.set_fault(e.to_string());
         }
     }
 
@@ -262,7 +279,7 @@ impl Strategy for External {
                 fallback()
             }
             Err(e) => {
-                self.set_fault(e);
+                self.set_fault(e.to_string());
                 fallback()
             }
         }

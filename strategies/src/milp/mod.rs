@@ -202,38 +202,39 @@ impl Problem {
     }
 
     /// Check the structure: indices in range, finite coefficients, lb <= ub.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), crate::error::Error> {
+        let bad = |reason: String| Err(crate::error::Error::solver("milp", reason));
         let n = self.vars.len();
         if self.c.len() != n {
-            return Err(format!(
+            return bad(format!(
                 "objective has {} entries for {n} variables",
                 self.c.len()
             ));
         }
         for v in &self.vars {
             if v.lb.is_nan() || v.ub.is_nan() || v.lb > v.ub {
-                return Err(format!("variable {}: bounds [{}, {}]", v.name, v.lb, v.ub));
+                return bad(format!("variable {}: bounds [{}, {}]", v.name, v.lb, v.ub));
             }
         }
         for r in &self.rows {
             if r.lo.is_nan() || r.hi.is_nan() || r.lo > r.hi {
-                return Err(format!("row {}: range [{}, {}]", r.name, r.lo, r.hi));
+                return bad(format!("row {}: range [{}, {}]", r.name, r.lo, r.hi));
             }
             if let Some(&(j, a)) = r.coefs.iter().find(|&&(j, a)| j >= n || !a.is_finite()) {
-                return Err(format!("row {}: coefficient ({j}, {a})", r.name));
+                return bad(format!("row {}: coefficient ({j}, {a})", r.name));
             }
         }
         for &(i, j, v) in &self.q {
             if i > j || j >= n || !v.is_finite() {
-                return Err(format!("objective Q entry ({i}, {j}, {v})"));
+                return bad(format!("objective Q entry ({i}, {j}, {v})"));
             }
         }
         if self.c.iter().any(|c| !c.is_finite()) || !self.c0.is_finite() {
-            return Err("objective: non-finite linear coefficient".into());
+            return bad("objective: non-finite linear coefficient".into());
         }
         for s in &self.sets {
             if s.vars.len() != s.weights.len() || s.vars.iter().any(|&j| j >= n) {
-                return Err(format!("set {}: bad members", s.name));
+                return bad(format!("set {}: bad members", s.name));
             }
         }
         Ok(())

@@ -93,10 +93,13 @@ pub fn outer_model(
     p: &Problem,
     init_eps: f64,
     max_initial_cuts: usize,
-) -> Result<OuterModel, String> {
+) -> Result<OuterModel, crate::error::Error> {
     p.validate()?;
     if init_eps.is_nan() || init_eps <= 0.0 {
-        return Err(format!("init_eps must be > 0 (got {init_eps})"));
+        return Err(crate::error::Error::solver(
+            "milp outer",
+            format!("init_eps must be > 0 (got {init_eps})"),
+        ));
     }
     let n = p.n_vars();
     let mut m = Problem {
@@ -177,7 +180,7 @@ pub fn outer_model(
 type Block = (Vec<usize>, Vec<(usize, usize, f64)>);
 
 /// Connected blocks of `Q`, each checked convex.
-fn blocks(p: &Problem) -> Result<Vec<Block>, String> {
+fn blocks(p: &Problem) -> Result<Vec<Block>, crate::error::Error> {
     let n = p.n_vars();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -211,7 +214,11 @@ fn blocks(p: &Problem) -> Result<Vec<Block>, String> {
 
 /// Cholesky factor `L` (row-major, lower) of the block's dense matrix, with a
 /// small relative tolerance for semidefinite blocks; an error if not convex.
-fn cholesky(p: &Problem, vars: &[usize], q: &[(usize, usize, f64)]) -> Result<Vec<f64>, String> {
+fn cholesky(
+    p: &Problem,
+    vars: &[usize],
+    q: &[(usize, usize, f64)],
+) -> Result<Vec<f64>, crate::error::Error> {
     let k = vars.len();
     let pos = |j: usize| vars.iter().position(|&v| v == j).unwrap();
     let mut a = vec![0.0; k * k];
@@ -232,9 +239,12 @@ fn cholesky(p: &Problem, vars: &[usize], q: &[(usize, usize, f64)]) -> Result<Ve
             d -= a[col * k + s] * a[col * k + s];
         }
         if d < -1e-9 * scale {
-            return Err(format!(
-                "objective is not convex on the block containing {}",
-                p.vars[vars[col]].name
+            return Err(crate::error::Error::solver(
+                "milp outer",
+                format!(
+                    "objective is not convex on the block containing {}",
+                    p.vars[vars[col]].name
+                ),
             ));
         }
         let d = d.max(0.0).sqrt();
@@ -287,7 +297,7 @@ fn initial_points(m: &Problem, e: &Epigraph, eps: f64, max_cuts: usize) -> Vec<f
 }
 
 /// Encode one SOS set with binaries (see the module docs).
-fn encode_set(m: &mut Problem, p: &Problem, s: &super::SosSet) -> Result<(), String> {
+fn encode_set(m: &mut Problem, p: &Problem, s: &super::SosSet) -> Result<(), crate::error::Error> {
     // Storage order is the set's order (weights increase along it), as in
     // `SosSet::satisfied` and the branching.
     let members: Vec<usize> = s.vars.clone();
@@ -307,9 +317,12 @@ fn encode_set(m: &mut Problem, p: &Problem, s: &super::SosSet) -> Result<(), Str
     for &j in &members {
         let v = &p.vars[j];
         if !(v.lb.is_finite() && v.ub.is_finite()) {
-            return Err(format!(
-                "set {}: member {} has an infinite bound, cannot encode with binaries",
-                s.name, v.name
+            return Err(crate::error::Error::solver(
+                "milp outer",
+                format!(
+                    "set {}: member {} has an infinite bound, cannot encode with binaries",
+                    s.name, v.name
+                ),
             ));
         }
     }

@@ -26,7 +26,7 @@ pub mod solution;
 pub mod solve;
 pub mod testbed;
 
-pub use builder::{build, BuildError, MpcProblem};
+pub use builder::{build, MpcProblem};
 pub use layout::{CycleData, Layout};
 pub use settings::{
     BigMRule, CutoffForm, EtaPlacement, Formulation, GearForm, McCormickForm, MpcOn, MpcSettings,

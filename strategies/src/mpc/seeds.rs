@@ -64,7 +64,7 @@ impl ScheduleSeed {
     /// `dp-mpc` paper-fit on the MPC's grid and spacing; `Err` when its grid
     /// cannot express them (e.g. a horizon that is not a whole number of 1 s
     /// stages).
-    pub fn dp_mpc(s: MpcOn<'_>) -> Result<Self, String> {
+    pub fn dp_mpc(s: MpcOn<'_>) -> Result<Self, crate::error::Error> {
         let grid = s.grid();
         let settings = DpMpcSettings {
             horizon_s: Some(grid.plan.horizon_s),
@@ -76,9 +76,7 @@ impl ScheduleSeed {
             cost_model: StageCost::PaperFit,
             ..DpMpcSettings::default()
         };
-        let seed = |e: String| format!("dp-mpc seed: {e}");
-        let settings = resolve(settings, &grid.on).map_err(|e| seed(e.to_string()))?;
-        let dp = DpMpc::new(settings).map_err(|e| seed(e.to_string()))?;
+        let dp = DpMpc::new(resolve(settings, &grid.on)?)?;
         Ok(ScheduleSeed {
             name: "dp-mpc",
             strategy: Box::new(dp),
@@ -87,7 +85,7 @@ impl ScheduleSeed {
 
     /// `relaxed-nmpc` on the MIQP's own settings (without its shift rows, which
     /// the NLP cannot hold).
-    pub fn relaxed_nmpc(s: MpcOn<'_>) -> Result<Self, String> {
+    pub fn relaxed_nmpc(s: MpcOn<'_>) -> Result<Self, crate::error::Error> {
         let mut mpc = (*s).clone();
         mpc.gear_change = Default::default();
         let settings = RelaxedNmpcSettings {
@@ -97,8 +95,7 @@ impl ScheduleSeed {
             },
             ..RelaxedNmpcSettings::default()
         };
-        let settings =
-            resolve(settings, &s.grid().on).map_err(|e| format!("relaxed-nmpc seed: {e}"))?;
+        let settings = resolve(settings, &s.grid().on)?;
         Ok(ScheduleSeed {
             name: "relaxed-nmpc",
             strategy: Box::new(RelaxedNmpc::new(settings)),
@@ -110,15 +107,16 @@ impl ScheduleSeed {
     pub fn all(s: MpcOn<'_>) -> (Vec<ScheduleSeed>, Vec<String>) {
         let mut built = vec![];
         let mut failed = vec![];
-        let wanted: [(bool, fn(MpcOn<'_>) -> Result<Self, String>); 2] = [
-            (s.seeds.dp_mpc, Self::dp_mpc),
-            (s.seeds.relaxed_nmpc, Self::relaxed_nmpc),
+        type Make = fn(MpcOn<'_>) -> Result<ScheduleSeed, crate::error::Error>;
+        let wanted: [(bool, &str, Make); 2] = [
+            (s.seeds.dp_mpc, "dp-mpc", Self::dp_mpc),
+            (s.seeds.relaxed_nmpc, "relaxed-nmpc", Self::relaxed_nmpc),
         ];
-        for (on, make) in wanted {
+        for (on, name, make) in wanted {
             if on {
                 match make(s) {
                     Ok(seed) => built.push(seed),
-                    Err(e) => failed.push(e),
+                    Err(e) => failed.push(format!("{name} seed: {e}")),
                 }
             }
         }

@@ -9,9 +9,10 @@
 use super::seeds::SeedSettings;
 use super::shifting::ShiftSettings;
 use crate::bnb::{BnbSettings, ClarabelOptions};
+use crate::error::Error;
 use crate::qp::{QpBackendKind, QpOptions};
 use crate::settings::{
-    non_negative, planning_grid, positive, PlanGrid, Resolved, SettingsError, StrategySettings,
+    non_negative, planning_grid, positive, PlanGrid, Resolved, StrategySettings,
 };
 use ecoshift_models::grid::{field_in, LoopGrid};
 use serde::{Deserialize, Serialize};
@@ -272,7 +273,7 @@ impl Default for MpcSettings {
 impl MpcSettings {
     /// The plan grid and spacing on loop `g`; `prefix` is where these settings
     /// sit in the strategy's table (for errors).
-    pub fn plan_grid_in(&self, g: &LoopGrid, prefix: &str) -> Result<PlanGrid, SettingsError> {
+    pub fn plan_grid_in(&self, g: &LoopGrid, prefix: &str) -> Result<PlanGrid, Error> {
         let grid = planning_grid(
             g,
             prefix,
@@ -286,37 +287,21 @@ impl MpcSettings {
         non_negative(&at("h_min_s"), grid.spacing.h_min_s)?;
         let n = p.horizon_s / p.dt_s;
         if (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
-            return Err(SettingsError::Invalid(format!(
-                "field `{}`: {} is not a whole number of dt_s = {} steps",
+            return Err(Error::setting(
                 at("horizon_s"),
-                p.horizon_s,
-                p.dt_s
-            )));
+                format!(
+                    "{} is not a whole number of dt_s = {} steps",
+                    p.horizon_s, p.dt_s
+                ),
+            ));
         }
         Ok(grid)
     }
 
     /// Check every value but the grid's (which [`Self::plan_grid_in`] checks);
     /// the error names the field.
-    pub fn validate(&self) -> Result<(), String> {
-        let pos = |f: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(format!(
-                    "mpc setting `{f}`: expected a positive number, found {v}"
-                ))
-            }
-        };
-        let nonneg = |f: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(format!(
-                    "mpc setting `{f}`: expected a number >= 0, found {v}"
-                ))
-            }
-        };
+    pub fn validate(&self) -> Result<(), Error> {
+        let (pos, nonneg) = (positive, non_negative);
         nonneg("w0", self.w0)?;
         pos("w1", self.w1)?;
         nonneg("w2", self.w2)?;
@@ -327,7 +312,7 @@ impl MpcSettings {
         pos("d_max_m", self.d_max_m)?;
         nonneg("d_max_headway_s", self.d_max_headway_s)?;
         if self.n_breakpoints < 2 {
-            return Err("mpc setting `n_breakpoints`: expected at least 2".into());
+            return Err(Error::setting("n_breakpoints", "expected at least 2"));
         }
         if let Some(c) = self.slack_cap_m {
             nonneg("slack_cap_m", c)?;
@@ -355,10 +340,10 @@ macro_rules! setters {
             $(pub fn $o(mut self, v: f64) -> Self { self.0.$o = Some(v); self })*
             $(pub fn $f(mut self, v: $t) -> Self { self.0.$f = v; self })*
             /// Resolved on the paper's loop ([`LoopGrid::PAPER`]).
-            pub fn build(self) -> Result<Resolved<MpcSettings>, SettingsError> {
+            pub fn build(self) -> Result<Resolved<MpcSettings>, Error> {
                 self.build_on(&LoopGrid::PAPER)
             }
-            pub fn build_on(self, g: &LoopGrid) -> Result<Resolved<MpcSettings>, SettingsError> {
+            pub fn build_on(self, g: &LoopGrid) -> Result<Resolved<MpcSettings>, Error> {
                 crate::settings::resolve(self.0, g)
             }
         }
@@ -378,10 +363,10 @@ setters!(overrides: horizon_s, dt_s, d_min_m, h_min_s;
 pub type MpcOn<'a> = Resolved<&'a MpcSettings>;
 
 impl StrategySettings for MpcSettings {
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error> {
         self.plan_grid_in(g, "")
     }
-    fn validate_on(&self, _: &PlanGrid) -> Result<(), SettingsError> {
-        self.validate().map_err(SettingsError::Invalid)
+    fn validate_on(&self, _: &PlanGrid) -> Result<(), Error> {
+        self.validate()
     }
 }

@@ -14,8 +14,9 @@
 //! Σ_{j=k}^{k+D−1} s_j ≤ 1; a change already made t_c seconds before the cycle
 //! fixes s_k = 0 while k·dt + t_c < D·dt.
 
-use super::builder::{build, BuildError, MpcProblem};
+use super::builder::{build, MpcProblem};
 use super::settings::MpcOn;
+use crate::error::Error;
 use crate::milp::VarKind;
 use ecoshift_models::strategy::PlanInput;
 use serde::{Deserialize, Serialize};
@@ -44,18 +45,10 @@ impl ShiftSettings {
         (self.min_dwell_s / dt_s - 1e-9).ceil().max(0.0) as usize
     }
     /// Check both values; the error names the field.
-    pub fn validate(&self) -> Result<(), String> {
-        for (f, v) in [
-            ("gear_change.penalty_j", self.penalty_j),
-            ("gear_change.min_dwell_s", self.min_dwell_s),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "mpc setting `{f}`: expected a number >= 0, found {v}"
-                ));
-            }
-        }
-        Ok(())
+    pub fn validate(&self) -> Result<(), crate::error::Error> {
+        use crate::settings::non_negative;
+        non_negative("gear_change.penalty_j", self.penalty_j)?;
+        non_negative("gear_change.min_dwell_s", self.min_dwell_s)
     }
 }
 
@@ -74,7 +67,7 @@ pub fn build_shift_aware(
     input: &PlanInput<'_>,
     s: MpcOn<'_>,
     ctx: ShiftContext,
-) -> Result<MpcProblem, BuildError> {
+) -> Result<MpcProblem, Error> {
     let mut mp = build(input, s)?;
     add_shift_rows(&mut mp, &s.gear_change, s.w1, s.grid().dt_s(), ctx);
     Ok(mp)

@@ -86,7 +86,7 @@ pub fn solve_once(
     input: &ecoshift_models::strategy::PlanInput<'_>,
     s: MpcOn<'_>,
     time_limit_s: f64,
-) -> Result<(MpcProblem, CycleSolution), super::BuildError> {
+) -> Result<(MpcProblem, CycleSolution), crate::error::Error> {
     let mp = super::build(input, s)?;
     let sol = solve_cycle(
         &mp,
@@ -131,7 +131,7 @@ pub fn solve_cycle(
     }
     let mut backend = match relaxation_backend(&mp.problem, &s) {
         Ok(b) => b,
-        Err(e) => return empty(BnbStatus::NumericalFailure, Some(e)),
+        Err(e) => return empty(BnbStatus::NumericalFailure, Some(e.to_string())),
     };
     let mut rounds = 0;
     let mut polisher = |x: &[f64]| {
@@ -183,7 +183,7 @@ pub fn solve_cycle(
 pub fn relaxation_backend(
     p: &crate::milp::Problem,
     s: &MpcSettings,
-) -> Result<Box<dyn bnb::RelaxationBackend>, String> {
+) -> Result<Box<dyn bnb::RelaxationBackend>, crate::error::Error> {
     Ok(match s.relaxation_backend {
         QpBackendKind::Clarabel => Box::new(ClarabelBackend::new(p, s.clarabel)?),
         kind => Box::new(bnb::QpRelaxation::new(p, kind, &s.qp)?),

@@ -51,11 +51,16 @@ pub fn settings(gear: usize) -> NmpcSettings {
 
 /// Solve `rec` with `veh` in fixed gear `gear` (clamped) by both solvers.
 /// `Err` only for a cycle the MPC builder rejects (bad input).
-pub fn compare(rec: &RecordedCycle, veh: &Vehicle, gear: usize) -> Result<Comparison, String> {
+pub fn compare(
+    rec: &RecordedCycle,
+    veh: &Vehicle,
+    gear: usize,
+) -> Result<Comparison, crate::error::Error> {
     use crate::settings::StrategySettings;
-    let s = settings(gear).on_paper_loop().map_err(|e| e.to_string())?;
+    let s = settings(gear).on_paper_loop()?;
     let input = rec.plan_input(veh);
-    let mp = build(&input, s.part(|s| &s.mpc)).map_err(|e| format!("{}: {e}", rec.id))?;
+    let mp = build(&input, s.part(|s| &s.mpc))
+        .map_err(|e| crate::error::Error::BadInput(format!("cycle {}: {e}", rec.id)))?;
     let r = veh.ratio(gear.min(veh.n_gears() - 1));
     let (nlp, x0, _) = fixed_nlp(&mp, &input, s.as_ref(), &vec![r; s.grid().steps()], None);
     let (mut a, mut b) = (nlp.clone(), nlp);

@@ -68,31 +68,32 @@ impl Default for IpoptSettings {
 }
 
 impl IpoptSettings {
-    pub fn validate(&self) -> Result<(), String> {
-        let pos = |name: &str, v: f64| {
-            if v > 0.0 && v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("ipopt.{name}: {v} (expected > 0)"))
-            }
-        };
-        pos("tol", self.tol)?;
-        pos("constr_viol_tol", self.constr_viol_tol)?;
-        pos("acceptable_tol", self.acceptable_tol)?;
-        pos("accept_viol", self.accept_viol)?;
+    pub fn validate(&self) -> Result<(), crate::error::Error> {
+        use crate::error::Error;
+        use crate::settings::positive;
+        positive("tol", self.tol)?;
+        positive("constr_viol_tol", self.constr_viol_tol)?;
+        positive("acceptable_tol", self.acceptable_tol)?;
+        positive("accept_viol", self.accept_viol)?;
         if self.max_iter < 1 {
-            return Err(format!("ipopt.max_iter: {} (expected ≥ 1)", self.max_iter));
+            return Err(Error::setting(
+                "max_iter",
+                format!("expected at least 1, found {}", self.max_iter),
+            ));
         }
         if !matches!(self.mu_strategy.as_str(), "adaptive" | "monotone") {
-            return Err(format!(
-                "ipopt.mu_strategy: \"{}\" (expected \"adaptive\" or \"monotone\")",
-                self.mu_strategy
+            return Err(Error::setting(
+                "mu_strategy",
+                format!(
+                    "expected \"adaptive\" or \"monotone\", found \"{}\"",
+                    self.mu_strategy
+                ),
             ));
         }
         if !(0..=12).contains(&self.print_level) {
-            return Err(format!(
-                "ipopt.print_level: {} (expected 0..=12)",
-                self.print_level
+            return Err(Error::setting(
+                "print_level",
+                format!("expected 0..=12, found {}", self.print_level),
             ));
         }
         Ok(())

@@ -292,7 +292,7 @@ pub(crate) fn solve<N: Nlp>(
     time_limit_s: f64,
 ) -> IpoptResult {
     if let Err(e) = s.validate() {
-        return IpoptResult::not_run(IpoptStatus::Failed, x0, &e);
+        return IpoptResult::not_run(IpoptStatus::Failed, x0, &e.to_string());
     }
     let (n, m) = (nlp.n(), nlp.m());
     let (lb, ub) = nlp.var_bounds();

@@ -32,10 +32,11 @@ pub use problem::NmpcNlp;
 pub use relaxed::{RelaxedNmpc, RelaxedNmpcSettings};
 pub use sqp::{SqpResult, SqpSettings, SqpStatus};
 
+use crate::error::Error;
 use crate::mpc::layout::KW;
 use crate::mpc::solution::fallback_plan;
 use crate::mpc::{build, MpcOn, MpcProblem, MpcSettings};
-use crate::settings::{PlanGrid, Resolved, SettingsError, StrategySettings};
+use crate::settings::{PlanGrid, Resolved, StrategySettings};
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::strategy::{Plan, PlanInput, SolveStats, SolveStatus, Strategy};
 use serde::{Deserialize, Serialize};
@@ -71,38 +72,38 @@ pub enum NlpSolver {
 pub type NmpcOn<'a> = Resolved<&'a NmpcSettings>;
 
 impl StrategySettings for NmpcSettings {
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error> {
         self.mpc.plan_grid_in(g, "mpc")
     }
-    fn validate_on(&self, _: &PlanGrid) -> Result<(), SettingsError> {
-        self.validate().map_err(SettingsError::Invalid)
+    fn validate_on(&self, _: &PlanGrid) -> Result<(), Error> {
+        self.validate()
     }
 }
 
 impl NmpcSettings {
     /// Rejects a solver this build cannot run and bad IPOPT options.
-    pub fn validate(&self) -> Result<(), String> {
-        self.mpc.validate().map_err(|e| format!("mpc: {e}"))?;
-        self.sqp.validate().map_err(|e| format!("sqp: {e}"))?;
+    pub fn validate(&self) -> Result<(), Error> {
+        self.mpc.validate().map_err(|e| e.in_table("mpc"))?;
+        self.sqp.validate().map_err(|e| e.in_table("sqp"))?;
         // The NLPs hold one gear (or relax the ratio): nothing the MIQP's shift
         // rows could price. relaxed-nmpc has its own `shift_penalty_j`.
         if self.mpc.gear_change.active() {
-            return Err(
-                "mpc.gear_change: not used by nmpc or relaxed-nmpc (one gear, or a \
-                 continuous ratio); relaxed-nmpc prices shifts with `shift_penalty_j`"
-                    .into(),
-            );
+            return Err(Error::setting(
+                "mpc.gear_change",
+                "not used by nmpc or relaxed-nmpc (one gear, or a continuous ratio); \
+                 relaxed-nmpc prices shifts with `shift_penalty_j`",
+            ));
         }
         if self.solver == NlpSolver::Ipopt {
             if !ipopt::AVAILABLE {
-                return Err(
-                    "solver: \"ipopt\" needs a build with the cargo feature `ipopt` \
+                return Err(Error::setting(
+                    "solver",
+                    "\"ipopt\" needs a build with the cargo feature `ipopt` \
                      (apt-get install -y coinor-libipopt-dev pkg-config; \
-                     cargo build --release --features ipopt)"
-                        .into(),
-                );
+                     cargo build --release --features ipopt)",
+                ));
             }
-            self.ipopt.validate()?;
+            self.ipopt.validate().map_err(|e| e.in_table("ipopt"))?;
         }
         Ok(())
     }
@@ -260,7 +261,7 @@ pub(crate) fn bad_input_plan(input: &PlanInput<'_>, s: MpcOn<'_>) -> Plan {
 
 pub struct Nmpc {
     settings: Resolved<NmpcSettings>,
-    prepared: Option<(f64, Result<MpcProblem, crate::mpc::BuildError>)>,
+    prepared: Option<(f64, Result<MpcProblem, crate::error::Error>)>,
     warm: Option<Warm>,
     /// The SQP's step-QP backend, kept from cycle to cycle (`sqp::solve_reusing`).
     qp: Option<Box<dyn crate::qp::QpBackend>>,
@@ -294,7 +295,7 @@ impl Default for Nmpc {
 /// now. Bad input gives the fallback plan instead, and drops the warm start
 /// (it belongs to a problem this cycle does not have).
 pub(crate) fn take_prepared<W>(
-    prepared: &mut Option<(f64, Result<MpcProblem, crate::mpc::BuildError>)>,
+    prepared: &mut Option<(f64, Result<MpcProblem, crate::error::Error>)>,
     input: &PlanInput<'_>,
     s: NmpcOn<'_>,
     warm: &mut Option<W>,

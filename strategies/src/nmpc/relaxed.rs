@@ -20,11 +20,12 @@
 use super::{
     outcome, plan_of, solve_fixed, sqp, sqp_stats, take_prepared, NmpcNlp, NmpcSettings, Warm,
 };
+use crate::error::Error;
 use crate::mpc::shifting::count_shifts;
 use crate::mpc::solution::fallback_plan;
 use crate::mpc::{build, MpcProblem};
 use crate::qp::QpBackend;
-use crate::settings::{PlanGrid, Resolved, SettingsError, StrategySettings};
+use crate::settings::{PlanGrid, Resolved, StrategySettings};
 use ecoshift_models::grid::LoopGrid;
 use ecoshift_models::strategy::{Plan, PlanInput, Strategy};
 use serde::{Deserialize, Serialize};
@@ -54,7 +55,7 @@ impl Default for RelaxedNmpcSettings {
 
 pub struct RelaxedNmpc {
     settings: Resolved<RelaxedNmpcSettings>,
-    prepared: Option<(f64, Result<MpcProblem, crate::mpc::BuildError>)>,
+    prepared: Option<(f64, Result<MpcProblem, crate::error::Error>)>,
     warm: Option<Warm>,
     /// Step-QP backends kept from cycle to cycle: the relaxed NLP's, and the
     /// fixed-gear candidates' (one structure for both candidates).
@@ -63,33 +64,26 @@ pub struct RelaxedNmpc {
 }
 
 impl StrategySettings for RelaxedNmpcSettings {
-    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, SettingsError> {
+    fn plan_grid(&self, g: &LoopGrid) -> Result<PlanGrid, Error> {
         self.nmpc.mpc.plan_grid_in(g, "nmpc.mpc")
     }
-    fn validate_on(&self, _: &PlanGrid) -> Result<(), SettingsError> {
-        self.validate().map_err(SettingsError::Invalid)
+    fn validate_on(&self, _: &PlanGrid) -> Result<(), Error> {
+        self.validate()
     }
 }
 
 impl RelaxedNmpcSettings {
     /// `relaxed-nmpc` runs on our SQP only (its `nmpc.solver` must stay "sqp").
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Error> {
         if self.nmpc.solver != super::NlpSolver::Sqp {
-            return Err("nmpc.solver: relaxed-nmpc supports only \"sqp\"".into());
-        }
-        if !(self.shift_hysteresis >= 0.0 && self.shift_hysteresis.is_finite()) {
-            return Err(format!(
-                "shift_hysteresis: expected a finite fraction >= 0, got {}",
-                self.shift_hysteresis
+            return Err(Error::setting(
+                "nmpc.solver",
+                "relaxed-nmpc supports only \"sqp\"",
             ));
         }
-        if !(self.shift_penalty_j >= 0.0 && self.shift_penalty_j.is_finite()) {
-            return Err(format!(
-                "shift_penalty_j: expected a finite number of J >= 0, got {}",
-                self.shift_penalty_j
-            ));
-        }
-        self.nmpc.validate()
+        crate::settings::non_negative("shift_hysteresis", self.shift_hysteresis)?;
+        crate::settings::non_negative("shift_penalty_j", self.shift_penalty_j)?;
+        self.nmpc.validate().map_err(|e| e.in_table("nmpc"))
     }
 }
 

@@ -106,9 +106,10 @@ pub struct SqpSettings {
 
 impl SqpSettings {
     /// Check every value; the error names the field.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), crate::error::Error> {
+        use crate::error::Error;
         if self.max_iter == 0 {
-            return Err("field `max_iter`: expected at least 1".into());
+            return Err(Error::setting("max_iter", "expected at least 1"));
         }
         for (field, v, lo_open) in [
             ("obj_tol", self.obj_tol, false),
@@ -123,15 +124,19 @@ impl SqpSettings {
             let ok = v.is_finite() && if lo_open { v > 0.0 } else { v >= 0.0 };
             if !ok {
                 let want = if lo_open { "> 0" } else { ">= 0" };
-                return Err(format!(
-                    "field `{field}`: expected a finite number {want}, found {v}"
+                return Err(Error::setting(
+                    field,
+                    format!("expected a finite number {want}, found {v}"),
                 ));
             }
         }
         if self.armijo >= 1.0 || self.min_alpha > 1.0 {
-            return Err(format!(
-                "fields `armijo` = {} and `min_alpha` = {}: expected armijo < 1 and min_alpha <= 1",
-                self.armijo, self.min_alpha
+            return Err(Error::setting(
+                "armijo",
+                format!(
+                    "expected armijo < 1 and min_alpha <= 1, found armijo = {} and min_alpha = {}",
+                    self.armijo, self.min_alpha
+                ),
             ));
         }
         Ok(())

@@ -8,6 +8,7 @@
 //! (presolve and zero-dropping are off, as Clarabel requires for data updates).
 
 use super::{QpBackend, QpData, QpOptions, QpSolution, QpStatus};
+use crate::error::Error;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
@@ -60,7 +61,7 @@ fn rhs(rows: &[ConeRow], n_eq: usize, l: &[f64], u: &[f64], b: &mut Vec<f64>) {
 }
 
 impl ClarabelQp {
-    pub fn new(d: &QpData, opts: &QpOptions) -> Result<Self, String> {
+    pub fn new(d: &QpData, opts: &QpOptions) -> Result<Self, Error> {
         d.validate()?;
         let (rows, n_eq) = cone_rows(d);
         let mut by_row: Vec<Vec<(usize, f64)>> = vec![vec![]; d.m()];
@@ -97,13 +98,13 @@ impl ClarabelQp {
             .tol_gap_rel(tol)
             .tol_feas(tol)
             .build()
-            .map_err(|e| format!("clarabel settings: {e:?}"))?;
+            .map_err(|e| Error::solver("clarabel", format!("settings: {e:?}")))?;
         let cones = [
             SupportedConeT::ZeroConeT(n_eq),
             SupportedConeT::NonnegativeConeT(rows.len() - n_eq),
         ];
         let solver = DefaultSolver::new(&p, &d.q, &a, &b, &cones, settings.clone())
-            .map_err(|e| format!("clarabel setup: {e}"))?;
+            .map_err(|e| Error::solver("clarabel", format!("setup: {e}")))?;
         Ok(ClarabelQp {
             solver,
             settings,
@@ -116,14 +117,12 @@ impl ClarabelQp {
 }
 
 impl QpBackend for ClarabelQp {
-    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), String> {
+    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), Error> {
         let d = &self.data;
         if l.len() != d.m() || u.len() != d.m() {
-            return Err(format!(
-                "clarabel: {} / {} bounds for {} rows",
-                l.len(),
-                u.len(),
-                d.m()
+            return Err(Error::solver(
+                "clarabel",
+                format!("{} / {} bounds for {} rows", l.len(), u.len(), d.m()),
             ));
         }
         for i in 0..d.m() {
@@ -131,9 +130,12 @@ impl QpBackend for ClarabelQp {
                 && l[i].is_finite() == d.l[i].is_finite()
                 && u[i].is_finite() == d.u[i].is_finite();
             if !same_kind || l[i] > u[i] || l[i].is_nan() || u[i].is_nan() {
-                return Err(format!(
-                    "clarabel: row {i} bounds [{}, {}] change the structure set up with [{}, {}]",
-                    l[i], u[i], d.l[i], d.u[i]
+                return Err(Error::solver(
+                    "clarabel",
+                    format!(
+                        "row {i} bounds [{}, {}] change the structure set up with [{}, {}]",
+                        l[i], u[i], d.l[i], d.u[i]
+                    ),
                 ));
             }
         }
@@ -142,17 +144,17 @@ impl QpBackend for ClarabelQp {
         self.data.u.copy_from_slice(u);
         self.solver
             .update_b(&self.b)
-            .map_err(|e| format!("clarabel update_b: {e:?}"))
+            .map_err(|e| Error::solver("clarabel", format!("update_b: {e:?}")))
     }
 
-    fn update_q(&mut self, q: &[f64]) -> Result<(), String> {
+    fn update_q(&mut self, q: &[f64]) -> Result<(), Error> {
         if q.len() != self.data.n || q.iter().any(|v| !v.is_finite()) {
-            return Err("clarabel: q of wrong length or not finite".into());
+            return Err(Error::solver("clarabel", "q of wrong length or not finite"));
         }
         self.data.q.copy_from_slice(q);
         self.solver
             .update_q(&self.data.q)
-            .map_err(|e| format!("clarabel update_q: {e:?}"))
+            .map_err(|e| Error::solver("clarabel", format!("update_q: {e:?}")))
     }
 
     fn warm_start(&mut self, _x: &[f64], _y: &[f64]) {}

@@ -41,6 +41,7 @@ pub use self::clarabel::ClarabelQp;
 pub use self::osqp::OsqpQp;
 pub use self::pdas::PdasQp;
 
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
 /// A convex QP in OSQP form. Triplets are `(row, col, value)`; `p` holds the
@@ -60,15 +61,18 @@ impl QpData {
         self.l.len()
     }
     /// Shape and value checks: the only `Err` a backend returns.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), Error> {
         let m = self.m();
         if self.q.len() != self.n || self.u.len() != m {
-            return Err(format!(
-                "qp: q has {} entries for {} variables, l {} and u {} rows",
-                self.q.len(),
-                self.n,
-                m,
-                self.u.len()
+            return Err(Error::solver(
+                "qp",
+                format!(
+                    "q has {} entries for {} variables, l {} and u {} rows",
+                    self.q.len(),
+                    self.n,
+                    m,
+                    self.u.len()
+                ),
             ));
         }
         if let Some(&(i, j, _)) = self
@@ -76,8 +80,9 @@ impl QpData {
             .iter()
             .find(|&&(i, j, v)| i > j || j >= self.n || !v.is_finite())
         {
-            return Err(format!(
-                "qp: P entry ({i},{j}) is not finite upper-triangular in range"
+            return Err(Error::solver(
+                "qp",
+                format!("P entry ({i},{j}) is not finite upper-triangular in range"),
             ));
         }
         if let Some(&(i, j, _)) = self
@@ -85,13 +90,14 @@ impl QpData {
             .iter()
             .find(|&&(i, j, v)| i >= m || j >= self.n || !v.is_finite())
         {
-            return Err(format!(
-                "qp: A entry ({i},{j}) is out of range or not finite"
+            return Err(Error::solver(
+                "qp",
+                format!("A entry ({i},{j}) is out of range or not finite"),
             ));
         }
         check_row_bounds("qp", m, &self.l, &self.u)?;
         if self.q.iter().any(|v| !v.is_finite()) {
-            return Err("qp: q has a non-finite entry".into());
+            return Err(Error::solver("qp", "q has a non-finite entry"));
         }
         Ok(())
     }
@@ -103,18 +109,25 @@ impl QpData {
 }
 
 /// `m` row bounds with l ≤ u, l ≠ +∞, u ≠ −∞ (the messages name `who`).
-pub(crate) fn check_row_bounds(who: &str, m: usize, l: &[f64], u: &[f64]) -> Result<(), String> {
+pub(crate) fn check_row_bounds(
+    who: &'static str,
+    m: usize,
+    l: &[f64],
+    u: &[f64],
+) -> Result<(), Error> {
     if l.len() != m || u.len() != m {
-        return Err(format!(
-            "{who}: {} / {} bounds for {m} rows",
-            l.len(),
-            u.len()
+        return Err(Error::solver(
+            who,
+            format!("{} / {} bounds for {m} rows", l.len(), u.len()),
         ));
     }
     if let Some(i) =
         (0..m).find(|&i| !(l[i] <= u[i]) || l[i] == f64::INFINITY || u[i] == f64::NEG_INFINITY)
     {
-        return Err(format!("{who}: row {i} has bounds [{}, {}]", l[i], u[i]));
+        return Err(Error::solver(
+            who,
+            format!("row {i} has bounds [{}, {}]", l[i], u[i]),
+        ));
     }
     Ok(())
 }
@@ -173,8 +186,8 @@ impl QpSolution {
 pub trait QpBackend: Send {
     /// Replace the row bounds (same length; which rows are equalities may change
     /// only for backends that say so — Clarabel fixes that at setup).
-    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), String>;
-    fn update_q(&mut self, q: &[f64]) -> Result<(), String>;
+    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), Error>;
+    fn update_q(&mut self, q: &[f64]) -> Result<(), Error>;
     /// Replace the values of P and A (same conventions as [`QpData`]) when every
     /// entry lies in the pattern set up; `Err` otherwise, or when the backend
     /// cannot update matrices in place (then set a new one up).
@@ -182,8 +195,8 @@ pub trait QpBackend: Send {
         &mut self,
         _p: &[(usize, usize, f64)],
         _a: &[(usize, usize, f64)],
-    ) -> Result<(), String> {
-        Err(format!("{}: no in-place matrix update", self.name()))
+    ) -> Result<(), Error> {
+        Err(Error::solver(self.name(), "no in-place matrix update"))
     }
     /// Primal and dual start for the next solve (ignored by interior-point backends).
     fn warm_start(&mut self, x: &[f64], y: &[f64]);
@@ -265,7 +278,7 @@ impl QpBackendKind {
         }
     }
     /// Set up a backend for `data` (`Err` only for malformed data).
-    pub fn setup(self, data: &QpData, opts: &QpOptions) -> Result<Box<dyn QpBackend>, String> {
+    pub fn setup(self, data: &QpData, opts: &QpOptions) -> Result<Box<dyn QpBackend>, Error> {
         data.validate()?;
         Ok(match self {
             QpBackendKind::Clarabel => Box::new(ClarabelQp::new(data, opts)?),

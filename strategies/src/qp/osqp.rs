@@ -11,6 +11,7 @@
 use super::bound::{self, BoundInput, RowSplit};
 use super::csc::from_triplets;
 use super::{QpBackend, QpData, QpOptions, QpSolution, QpStatus};
+use crate::error::Error;
 use osqp_rust::{CscMatrix, Problem, Settings, Status};
 use std::borrow::Cow;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -33,7 +34,7 @@ fn csc(nrows: usize, ncols: usize, t: &[(usize, usize, f64)]) -> CscMatrix<'stat
 }
 
 impl OsqpQp {
-    pub fn new(d: &QpData, opts: &QpOptions) -> Result<Self, String> {
+    pub fn new(d: &QpData, opts: &QpOptions) -> Result<Self, Error> {
         d.validate()?;
         let eps = opts.preset.osqp_eps();
         let settings = Settings::default()
@@ -52,8 +53,8 @@ impl OsqpQp {
         let problem = catch_unwind(AssertUnwindSafe(|| {
             Problem::new(&p, &d.q, &a, &d.l, &d.u, &settings)
         }))
-        .map_err(|_| "osqp setup panicked".to_string())?
-        .map_err(|e| format!("osqp setup: {e:?}"))?;
+        .map_err(|_| Error::solver("osqp", "setup panicked"))?
+        .map_err(|e| Error::solver("osqp", format!("setup: {e:?}")))?;
         Ok(OsqpQp {
             problem,
             data: d.clone(),
@@ -75,33 +76,35 @@ impl OsqpQp {
 }
 
 impl QpBackend for OsqpQp {
-    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), String> {
+    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), Error> {
         let m = self.data.m();
         if l.len() != m || u.len() != m {
-            return Err(format!(
-                "osqp: {} / {} bounds for {m} rows",
-                l.len(),
-                u.len()
+            return Err(Error::solver(
+                "osqp",
+                format!("{} / {} bounds for {m} rows", l.len(), u.len()),
             ));
         }
         if let Some(i) = (0..m).find(|&i| !(l[i] <= u[i])) {
-            return Err(format!("osqp: row {i} bounds [{}, {}]", l[i], u[i]));
+            return Err(Error::solver(
+                "osqp",
+                format!("row {i} bounds [{}, {}]", l[i], u[i]),
+            ));
         }
         let problem = &mut self.problem;
         catch_unwind(AssertUnwindSafe(|| problem.update_bounds(l, u)))
-            .map_err(|_| "osqp update_bounds panicked".to_string())?;
+            .map_err(|_| Error::solver("osqp", "update_bounds panicked"))?;
         self.data.l.copy_from_slice(l);
         self.data.u.copy_from_slice(u);
         Ok(())
     }
 
-    fn update_q(&mut self, q: &[f64]) -> Result<(), String> {
+    fn update_q(&mut self, q: &[f64]) -> Result<(), Error> {
         if q.len() != self.data.n || q.iter().any(|v| !v.is_finite()) {
-            return Err("osqp: q of wrong length or not finite".into());
+            return Err(Error::solver("osqp", "q of wrong length or not finite"));
         }
         let problem = &mut self.problem;
         catch_unwind(AssertUnwindSafe(|| problem.update_lin_cost(q)))
-            .map_err(|_| "osqp update_lin_cost panicked".to_string())?;
+            .map_err(|_| Error::solver("osqp", "update_lin_cost panicked"))?;
         self.data.q.copy_from_slice(q);
         Ok(())
     }

@@ -1,13 +1,13 @@
 //! The plan input's own checks: every number the builder reads is finite and
-//! the lead prediction is consistent, so a bad input becomes a [`BuildError`]
+//! the lead prediction is consistent, so a bad input becomes a [`Error`]
 //! naming the field instead of a problem with NaN rows.
 
-use super::BuildError;
+use crate::error::Error;
 use ecoshift_models::strategy::PlanInput;
 
-pub(super) fn check(input: &PlanInput<'_>) -> Result<(), BuildError> {
+pub(super) fn check(input: &PlanInput<'_>) -> Result<(), Error> {
     let e = &input.ego;
-    let bad = |m: String| Err(BuildError::BadInput(m));
+    let bad = |m: String| Err(Error::BadInput(m));
     for (name, v) in [
         ("ego.time_s", e.time_s),
         ("ego.pos_m", e.pos_m),

@@ -42,6 +42,7 @@ use super::braking;
 use super::layout::{CycleData, Layout};
 use super::reach::{reach, Limits, Reach};
 use super::settings::{GearForm, MpcOn};
+use crate::error::Error;
 use crate::milp::{Problem, VarKind};
 use ecoshift_models::strategy::PlanInput;
 use ecoshift_models::Vehicle;
@@ -56,21 +57,6 @@ pub struct MpcProblem {
     pub problem: Problem,
     pub layout: Layout,
     pub data: CycleData,
-}
-
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum BuildError {
-    #[error("bad plan input: {0}")]
-    BadInput(String),
-}
-
-impl BuildError {
-    /// The `SolveStats::extra` key a fallback plan records its cause under.
-    pub fn stat_key(&self) -> &'static str {
-        match self {
-            BuildError::BadInput(_) => "bad_input",
-        }
-    }
 }
 
 struct Ctx {
@@ -121,7 +107,7 @@ impl Ctx {
 
 /// Build the cycle's problem. `Err` only for bad input (the settings were
 /// checked once, when they were resolved).
-pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, BuildError> {
+pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
     input::check(input)?;
     let veh = input.vehicle;
     let cfg = &veh.config;
@@ -246,7 +232,8 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, BuildErr
 
     spacing::rows(&mut cx, &mut lay, s, &lp, &ls, &lsig, d_z, &braking);
     cx.p.clean_tiny(1e-12, 1e-12);
-    cx.p.validate().map_err(BuildError::BadInput)?;
+    cx.p.validate()
+        .map_err(|e| Error::BadInput(e.to_string()))?;
     Ok(MpcProblem {
         problem: cx.p,
         layout: lay,

@@ -33,6 +33,7 @@ mod alm;
 
 use super::clarabel::ClarabelQp;
 use super::{QpBackend, QpData, QpOptions, QpSolution, QpStatus};
+use crate::error::Error;
 use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettingsBuilder};
 use std::collections::{BTreeMap, HashMap};
@@ -157,7 +158,7 @@ fn full_symmetric(p: &[(usize, usize, f64)]) -> Vec<(usize, usize, f64)> {
 }
 
 impl PdasQp {
-    pub fn new(d: &QpData, opts: &QpOptions) -> Result<Self, String> {
+    pub fn new(d: &QpData, opts: &QpOptions) -> Result<Self, Error> {
         d.validate()?;
         let (k, (diag_pos, p_pos, a_pos)) = kkt_pattern(d);
         let kkt_vals = k.nzval.clone();
@@ -167,9 +168,9 @@ impl PdasQp {
         let settings = QDLDLSettingsBuilder::default()
             .Dsigns(signs)
             .build()
-            .map_err(|e| format!("pdas: qdldl settings: {e}"))?;
+            .map_err(|e| Error::solver("pdas", format!("qdldl settings: {e}")))?;
         let kkt = QDLDLFactorisation::new(&k, Some(settings))
-            .map_err(|e| format!("pdas: KKT setup: {e}"))?;
+            .map_err(|e| Error::solver("pdas", format!("KKT setup: {e}")))?;
         Ok(PdasQp {
             data: d.clone(),
             opts: *opts,
@@ -405,7 +406,7 @@ impl PdasQp {
     fn fall_back(&mut self, time_limit_s: f64, steps: u32, why: &str) -> QpSolution {
         let mut s = match ClarabelQp::new(&self.data, &self.opts) {
             Ok(mut c) => c.solve(time_limit_s),
-            Err(e) => QpSolution::failed(e),
+            Err(e) => QpSolution::failed(e.to_string()),
         };
         s.fell_back = true;
         s.iterations += steps;
@@ -419,16 +420,16 @@ impl PdasQp {
 }
 
 impl QpBackend for PdasQp {
-    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), String> {
+    fn update_bounds(&mut self, l: &[f64], u: &[f64]) -> Result<(), Error> {
         super::check_row_bounds("pdas", self.data.m(), l, u)?;
         self.data.l.copy_from_slice(l);
         self.data.u.copy_from_slice(u);
         Ok(())
     }
 
-    fn update_q(&mut self, q: &[f64]) -> Result<(), String> {
+    fn update_q(&mut self, q: &[f64]) -> Result<(), Error> {
         if q.len() != self.data.n || q.iter().any(|v| !v.is_finite()) {
-            return Err("pdas: q of wrong length or not finite".into());
+            return Err(Error::solver("pdas", "q of wrong length or not finite"));
         }
         self.data.q.copy_from_slice(q);
         Ok(())
@@ -438,16 +439,19 @@ impl QpBackend for PdasQp {
         &mut self,
         p: &[(usize, usize, f64)],
         a: &[(usize, usize, f64)],
-    ) -> Result<(), String> {
+    ) -> Result<(), Error> {
         let cached = self
             .slot_cache
             .as_ref()
             .is_some_and(|c| same_keys(&c.p_keys, p) && same_keys(&c.a_keys, a));
         if !cached {
             let slot = |pos: &HashMap<(usize, usize), usize>, i, j, what| {
-                pos.get(&(i, j))
-                    .copied()
-                    .ok_or_else(|| format!("pdas: {what} entry ({i},{j}) outside the pattern"))
+                pos.get(&(i, j)).copied().ok_or_else(|| {
+                    Error::solver(
+                        "pdas",
+                        format!("{what} entry ({i},{j}) outside the pattern"),
+                    )
+                })
             };
             let mut c = SlotCache {
                 p_keys: p.iter().map(|e| (e.0, e.1)).collect(),
@@ -457,7 +461,10 @@ impl QpBackend for PdasQp {
             };
             for &(i, j, _) in p {
                 if i > j {
-                    return Err(format!("pdas: P entry ({i},{j}) below the diagonal"));
+                    return Err(Error::solver(
+                        "pdas",
+                        format!("P entry ({i},{j}) below the diagonal"),
+                    ));
                 }
                 c.p_slots.push(slot(&self.p_pos, i, j, "P")?);
             }
@@ -467,7 +474,7 @@ impl QpBackend for PdasQp {
             self.slot_cache = Some(c);
         }
         if p.iter().chain(a).any(|e| !e.2.is_finite()) {
-            return Err("pdas: P or A entry not finite".into());
+            return Err(Error::solver("pdas", "P or A entry not finite"));
         }
         let mut vals = self.kkt_vals.clone();
         for &pos in &self.matrix_slots {
