@@ -1,7 +1,15 @@
 //! `cf-rollout`: a microscopic lead predictor. The vehicles the ego can observe
 //! ahead of it (the lead by its sensors, connected vehicles in V2X range) are
-//! rolled forward over the horizon with the intelligent driver model (IDM+ when
-//! following a moving car), front to back, stopping at the stop lines SPaT says are closed (so queues form at a red).
+//! rolled forward over the horizon, front to back, stopping at the stop lines
+//! SPaT says are closed (so queues form at a red). Each drives the intelligent
+//! driver model on its own road; a vehicle behind another observed one also
+//! keeps to Newell's simplified car following (Newell 2002): it is never further
+//! than the vehicle ahead was τ earlier, a jam spacing δ back. Chaining IDM
+//! followers compounds the model's lag at every link (a queue's discharge came
+//! out 30–50 m slow at 10 s with all vehicles connected); Newell's shift reads the
+//! car ahead's own observed track for the first τ seconds instead. The front-most
+//! observed vehicle may stand behind vehicles nobody broadcasts: the queue its
+//! own braking gives away before a red is placed ahead of it.
 //!
 //! The IDM parameters are the *drivers'*, which no car is told: they are estimated
 //! online from what has been observed so far (desired speed from the fastest
@@ -15,9 +23,12 @@
 //! Positions: the lead is observed at its rear bumper; connected vehicles (as
 //! broadcast) at their front, with an assumed length [`CfRolloutConfig::length_m`].
 
+mod tracks;
+
 use crate::config::PwConfig;
 use crate::spat::SignalPlan;
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor};
+use tracks::{rear_at, Fix, Tracks};
 
 /// Intelligent-driver-model parameters of one driver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -149,8 +160,11 @@ pub struct CfRollout {
     accels: Samples,
     decels: Samples,
     headways: Samples,
+    /// Jam spacings (front to front) seen between standing neighbours.
+    jams: Samples,
     last_lead: Option<(f64, f64)>,
     lead_accel: f64,
+    tracks: Tracks,
     yellow: PwConfig,
 }
 
@@ -162,8 +176,10 @@ impl CfRollout {
             accels: Samples::default(),
             decels: Samples::default(),
             headways: Samples::default(),
+            jams: Samples::default(),
             last_lead: None,
             lead_accel: 0.0,
+            tracks: Tracks::default(),
             yellow: PwConfig::default(),
         }
     }
@@ -178,6 +194,14 @@ impl CfRollout {
             decel_m_s2: self.decels.estimate(0.9, p.decel_m_s2, (1.0, 5.0)),
             standstill_gap_m: p.standstill_gap_m,
         }
+    }
+
+    /// Newell's jam spacing δ (front to front) as estimated, or the prior one
+    /// of a vehicle length, s0 and half a metre.
+    fn jam_spacing_m(&self) -> f64 {
+        let len = self.cfg.length_m;
+        let prior = len + self.cfg.prior.standstill_gap_m + 0.5;
+        self.jams.estimate(0.5, prior, (len + 0.5, 12.0))
     }
 
     /// Learn from one observation (only what it holds: the present).
@@ -225,6 +249,26 @@ impl CfRollout {
                     .push((gap - self.cfg.prior.standstill_gap_m) / vf, w);
             }
         }
+        // Standing neighbours (the lead's front among them): jam spacing samples.
+        let len = self.cfg.length_m;
+        if let Some(l) = obs.preceding.filter(|l| l.pos_m.is_finite()) {
+            ahead.push((l.pos_m + len, l.speed_m_s));
+            ahead.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        for pair in ahead.windows(2) {
+            let ((xf, vf), (xl, vl)) = (pair[0], pair[1]);
+            let d = xl - xf;
+            if vf < 0.3 && vl < 0.3 && d > len && d < 15.0 {
+                self.jams.push(d, w);
+            }
+        }
+        self.tracks.record(
+            t,
+            obs.connected
+                .iter()
+                .filter(|c| c.pos_m.is_finite() && c.speed_m_s.is_finite())
+                .map(|c| (c.id.as_str(), c.pos_m - len, c.speed_m_s)),
+        );
     }
 }
 
@@ -234,11 +278,13 @@ impl Default for CfRollout {
     }
 }
 
-/// One vehicle of the rollout: rear bumper, speed.
+/// One vehicle of the rollout: rear bumper, speed, and its acceleration as last
+/// observed (carried over the rollout's first second).
 #[derive(Debug, Clone, Copy)]
 struct Car {
     rear: f64,
     v: f64,
+    accel: f64,
 }
 
 impl Predictor for CfRollout {
@@ -266,38 +312,44 @@ impl Predictor for CfRollout {
         };
         // The chain ahead of the lead: connected vehicles whose rear is ahead of the
         // lead's front (the lead itself, if connected, is thereby skipped).
-        let mut ahead: Vec<Car> = obs
+        let mut ahead: Vec<(Car, &[Fix])> = obs
             .connected
             .iter()
             .filter(|c| c.pos_m.is_finite() && c.speed_m_s.is_finite())
-            .map(|c| Car {
-                rear: c.pos_m - len,
-                v: c.speed_m_s.max(0.0),
+            .map(|c| {
+                let car = Car {
+                    rear: c.pos_m - len,
+                    v: c.speed_m_s.max(0.0),
+                    accel: self.tracks.accel(&c.id),
+                };
+                (car, self.tracks.get(&c.id))
             })
-            .filter(|c| c.rear > lead.pos_m + len + 0.5)
+            .filter(|(c, _)| c.rear > lead.pos_m + len + 0.5)
             .collect();
-        ahead.sort_by(|a, b| a.rear.total_cmp(&b.rear));
+        ahead.sort_by(|a, b| a.0.rear.total_cmp(&b.0.rear));
         // Only a vehicle directly ahead is a leader: behind a larger gap than the
         // drivers' headway explains there are cars nobody broadcasts, and
         // following the far one through them would close the gap in the rollout.
         let lead_car = Car {
             rear: lead.pos_m,
             v: lead.speed_m_s.max(0.0),
+            accel: self.lead_accel,
         };
         let est = self.estimate();
         let mut chain = Vec::new();
         let mut follower = lead_car;
-        for c in ahead {
+        for (c, past) in ahead {
             let gap = c.rear - (follower.rear + len);
             let explained = est.standstill_gap_m + 1.5 * est.headway_s * follower.v + 10.0;
             if gap > explained || chain.len() == self.cfg.max_ahead {
                 break;
             }
-            chain.push(c);
+            chain.push((c, past));
             follower = c;
         }
         chain.reverse(); // front-most first
-        chain.push(lead_car);
+        chain.push((lead_car, &[]));
+        let (chain, pasts): (Vec<Car>, Vec<&[Fix]>) = chain.into_iter().unzip();
         let plans: Vec<SignalPlan> = obs
             .signals
             .iter()
@@ -316,7 +368,7 @@ impl Predictor for CfRollout {
                 decel_m_s2: base.decel_m_s2 * m[3],
                 standstill_gap_m: base.standstill_gap_m,
             };
-            runs.push(self.roll(&chain, &plans, queue, idm, t0, n, dt_s));
+            runs.push(self.roll(&chain, &pasts, &plans, queue, idm, t0, n, dt_s));
         }
         let (pos, speed) = runs[0].clone();
         let sigma = (0..n)
@@ -338,8 +390,8 @@ impl Predictor for CfRollout {
     }
 }
 
-/// A queue of vehicles the ego cannot see, standing ahead of the lead until
-/// `release_s`: its tail (a rear bumper) at `tail_m`.
+/// A queue of vehicles the ego cannot see, standing ahead of the front-most
+/// observed vehicle until `release_s`: its tail (a rear bumper) at `tail_m`.
 #[derive(Debug, Clone, Copy)]
 struct Queue {
     tail_m: f64,
@@ -347,25 +399,21 @@ struct Queue {
 }
 
 impl CfRollout {
-    /// The queue ahead of the lead that its own motion gives away when no
-    /// observed vehicle explains it: a lead stopped, or braking to stop, well
-    /// before a stop line stands behind unseen cars. They leave one after the
-    /// other once the line opens, `STARTUP_S` apart, a jam spacing of
-    /// `length + s0 + 0.5` m each.
+    /// The queue ahead of the chain's front-most vehicle that its own motion
+    /// gives away (nothing observed is directly ahead of it): a vehicle
+    /// stopped, or braking to stop, well before a stop line stands behind
+    /// unseen cars. They leave one after the other once the line opens,
+    /// `STARTUP_S` apart, a jam spacing each.
     fn unseen_queue(&self, chain: &[Car], plans: &[SignalPlan], t0: f64) -> Option<Queue> {
         const STARTUP_S: f64 = 1.5;
-        let lead = *chain.last()?;
+        let lead = *chain.first()?;
         let front = lead.rear + self.cfg.length_m;
-        let seen_ahead = chain.len() > 1 && chain[chain.len() - 2].rear - front < 20.0;
-        if seen_ahead {
-            return None;
-        }
         let line = plans
             .iter()
             .map(|p| p.pos_m)
             .filter(|&x| x > front + 8.0 && x < front + 250.0)
             .min_by(f64::total_cmp)?;
-        let b = -self.lead_accel;
+        let b = -lead.accel;
         let stop_at = if lead.v < 1.0 {
             front
         } else if b > 0.3 {
@@ -376,7 +424,7 @@ impl CfRollout {
         if stop_at > line - 8.0 {
             return None;
         }
-        let jam = self.cfg.length_m + self.cfg.prior.standstill_gap_m + 0.5;
+        let jam = self.jam_spacing_m();
         let ahead = ((line - stop_at) / jam).floor().max(1.0);
         let opens = plans
             .iter()
@@ -397,12 +445,19 @@ impl CfRollout {
         })
     }
 
-    /// Roll `chain` (front-most first, the lead last) forward `n` grid points of
-    /// `dt`; the lead's positions and speeds.
+    /// Roll `chain` (front-most first, the lead last; `pasts` their observed
+    /// tracks) forward `n` grid points of `dt`; the lead's positions and speeds.
+    /// Every vehicle drives the IDM towards what stands on its own road (closed
+    /// stop lines; for the front-most one the unseen queue); a follower then keeps
+    /// Newell's bound behind the vehicle ahead, rear_i(s) ≤ rear_{i−1}(s − τ) −
+    /// δ + e_i: τ the drivers' headway, δ the jam spacing, e_i ≥ 0 how much
+    /// closer than the bound it is now (the bound holds relative to the present;
+    /// a follower is never pushed back). Before t0, rear_{i−1} is its track.
     #[allow(clippy::too_many_arguments)]
     fn roll(
         &self,
         chain: &[Car],
+        pasts: &[&[Fix]],
         plans: &[SignalPlan],
         queue: Option<Queue>,
         idm: Idm,
@@ -411,8 +466,26 @@ impl CfRollout {
         dt: f64,
     ) -> (Vec<f64>, Vec<f64>) {
         let len = self.cfg.length_m;
+        let (tau, delta) = (idm.headway_s, self.jam_spacing_m());
+        let observed = |i: usize, ts: f64| {
+            let c = chain[i];
+            let now = Fix {
+                t: t0,
+                rear: c.rear,
+                v: c.v,
+            };
+            rear_at(pasts[i], ts.min(t0), now)
+        };
+        let excess: Vec<f64> = (0..chain.len())
+            .map(|i| match i {
+                0 => 0.0,
+                _ => (chain[i].rear - (observed(i - 1, t0 - tau) - delta)).max(0.0),
+            })
+            .collect();
         let mut cars = chain.to_vec();
         let last = cars.len() - 1;
+        // Rollout positions of every vehicle, for the shifted bound.
+        let mut rolled: Vec<Vec<f64>> = cars.iter().map(|c| vec![c.rear]).collect();
         // A stopped driver moves off a reaction time after what held it moved or
         // cleared (start-up wave of a queue): since when each one's way is clear.
         let mut clear_since: Vec<Option<f64>> = vec![None; cars.len()];
@@ -428,12 +501,9 @@ impl CfRollout {
             for i in 0..cars.len() {
                 let me = cars[i];
                 let front = me.rear + len;
-                let mut ahead = (i > 0).then(|| (cars[i - 1].rear - front, cars[i - 1].v));
-                if let Some(q) = queue.filter(|q| i == last && t < q.release_s) {
-                    let gap = q.tail_m - front;
-                    if ahead.is_none_or(|(g, _)| gap < g) {
-                        ahead = Some((gap.max(0.1), 0.0));
-                    }
+                let mut ahead = None;
+                if let Some(q) = queue.filter(|q| i == 0 && t < q.release_s) {
+                    ahead = Some(((q.tail_m - front).max(0.1), 0.0));
                 }
                 for p in plans.iter().filter(|p| p.closed_at(t)) {
                     let dist = p.pos_m - front;
@@ -451,16 +521,34 @@ impl CfRollout {
                 let waiting =
                     me.v < 0.1 && clear_since[i].is_none_or(|c| t - c < self.cfg.reaction_s);
                 let mut a = if waiting { 0.0 } else { idm.accel(me.v, ahead) };
-                // The lead's measured acceleration carries over its first second.
-                if i == last {
-                    let w = (-(k as f64 * dt)).exp();
-                    a = w * self.lead_accel + (1.0 - w) * a;
-                }
+                // The measured acceleration carries over the first second.
+                let w = (-(k as f64 * dt)).exp();
+                a = w * me.accel + (1.0 - w) * a;
                 let v = (me.v + a * dt).max(0.0);
                 next[i] = Car {
                     rear: me.rear + 0.5 * (me.v + v) * dt,
                     v,
+                    accel: me.accel,
                 };
+                if i > 0 {
+                    let s = (k + 1) as f64 - tau / dt; // the shifted time, in steps
+                    let ahead_then = if s < 0.0 {
+                        observed(i - 1, t0 + s * dt)
+                    } else {
+                        let j = s.floor() as usize;
+                        let r = &rolled[i - 1];
+                        let r1 = r.get(j + 1).copied().unwrap_or(next[i - 1].rear);
+                        r[j] + (s - j as f64) * (r1 - r[j])
+                    };
+                    let bound = (ahead_then - delta + excess[i]).max(me.rear);
+                    if next[i].rear > bound {
+                        next[i].v = ((bound - me.rear) / dt).min(v.max(me.v));
+                        next[i].rear = bound;
+                    }
+                }
+            }
+            for (r, c) in rolled.iter_mut().zip(&next) {
+                r.push(c.rear);
             }
             cars = next;
         }

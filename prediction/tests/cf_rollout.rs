@@ -4,7 +4,9 @@
 
 mod common;
 
-use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor, SignalObs, VehicleObs};
+use ecoshift_models::prediction::{
+    ConnectedObs, LeadPrediction, Observation, Predictor, SignalObs, VehicleObs,
+};
 use ecoshift_models::scenario::observe::observe;
 use ecoshift_models::scenario::{Phase, Scenario, Trajectory};
 use ecoshift_prediction::eval::{ego_reference, with_cv_share, EvalSettings};
@@ -98,4 +100,78 @@ fn with_nothing_in_sight_it_predicts_a_phantom_far_ahead() {
     obs.preceding = None;
     let pred = CfRollout::default().predict(&obs, 10.0, 0.2);
     assert!(pred.pos_m[0] >= 500.0 && pred.is_finite());
+}
+
+/// The lead at `lead_m` and a connected vehicle `cv` (front, speed) ahead of
+/// it at `t`, a red 150 m ahead of the lead for the next 30 s.
+fn lead_behind(t: f64, lead: (f64, f64), cv: (f64, f64)) -> Observation {
+    Observation {
+        time_s: t,
+        ego: VehicleObs {
+            pos_m: lead.0 - 30.0,
+            speed_m_s: lead.1,
+        },
+        preceding: Some(VehicleObs {
+            pos_m: lead.0,
+            speed_m_s: lead.1,
+        }),
+        connected: vec![ConnectedObs {
+            id: "cv".into(),
+            pos_m: cv.0,
+            speed_m_s: cv.1,
+        }],
+        signals: vec![SignalObs {
+            id: "s".into(),
+            pos_m: lead.0 + 150.0,
+            phase: Phase::Red,
+            time_to_change_s: Some(130.0 - t),
+        }],
+    }
+}
+
+#[test]
+fn a_connected_vehicle_braking_far_before_a_red_stands_behind_a_queue_nobody_broadcasts() {
+    // The vehicle ahead of the lead brakes at 3 m/s² from 13 m/s, 120 m before
+    // the line: it will stop about 28 m on, behind cars that do not broadcast.
+    let mut p = CfRollout::default();
+    p.predict(&lead_behind(99.0, (0.0, 13.0), (25.0, 13.0)), 10.0, 0.2);
+    let pred = p.predict(&lead_behind(100.0, (12.0, 10.0), (37.0, 10.0)), 10.0, 0.2);
+    let stop = 37.0 + 10.0 * 10.0 / 6.0; // the vehicle's front when it stops
+    let end = *pred.pos_m.last().unwrap();
+    assert!(
+        end < stop - 5.0,
+        "the lead ends at {end:.1} m, the queue's tail is {stop:.1}"
+    );
+    assert!(*pred.speed_m_s.last().unwrap() < 0.5);
+    // Without the vehicle ahead braking, the lead rolls on towards the line.
+    let mut p = CfRollout::default();
+    p.predict(&lead_behind(99.0, (0.0, 10.0), (25.0, 10.0)), 10.0, 0.2);
+    let free = p.predict(&lead_behind(100.0, (10.0, 10.0), (35.0, 10.0)), 10.0, 0.2);
+    assert!(*free.pos_m.last().unwrap() > end + 20.0);
+}
+
+#[test]
+fn a_standing_lead_moves_off_a_wave_lag_after_the_vehicle_ahead_did() {
+    // Both stand at a jam spacing; the vehicle ahead moves off at t = 99 (its
+    // red ended) and the lead has not moved yet at t = 100.
+    let green = |t: f64, lead: (f64, f64), cv: (f64, f64)| {
+        let mut o = lead_behind(t, lead, cv);
+        o.signals.clear();
+        o
+    };
+    let mut p = CfRollout::default();
+    p.predict(&green(98.0, (0.0, 0.0), (12.5, 0.0)), 10.0, 0.2);
+    p.predict(&green(99.0, (0.0, 0.0), (12.5, 0.0)), 10.0, 0.2);
+    let pred = p.predict(&green(100.0, (0.0, 0.0), (13.5, 2.0)), 10.0, 0.2);
+    // It waits for the wave (τ = the drivers' headway, 1.2 s a priori) ...
+    assert!(pred.pos_m[2] < 0.2, "{:?}", &pred.pos_m[..6]);
+    // ... then follows: 10 s on it is moving and has covered ground.
+    assert!(
+        pred.pos_m[50] > 20.0 && pred.speed_m_s[50] > 5.0,
+        "{:?}",
+        pred.pos_m[50]
+    );
+    // Never nearer the vehicle ahead than it is now, as the vehicle stood when
+    // the lead was as far behind as now: the lead trails its track.
+    assert!(pred.pos_m.windows(2).all(|w| w[1] >= w[0] - 1e-9));
 }
