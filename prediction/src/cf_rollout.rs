@@ -27,7 +27,7 @@ mod tracks;
 
 use crate::config::PwConfig;
 use crate::spat::SignalPlan;
-use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor};
+use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor, VehicleObs};
 use tracks::{rear_at, Fix, Tracks};
 
 /// Intelligent-driver-model parameters of one driver.
@@ -157,6 +157,9 @@ impl Samples {
 pub struct CfRollout {
     cfg: CfRolloutConfig,
     speeds: Samples,
+    /// The lead's own speeds: its driver's desired speed, which the others'
+    /// (a faster driver's) would overstate.
+    lead_speeds: Samples,
     accels: Samples,
     decels: Samples,
     headways: Samples,
@@ -173,6 +176,7 @@ impl CfRollout {
         CfRollout {
             cfg,
             speeds: Samples::default(),
+            lead_speeds: Samples::default(),
             accels: Samples::default(),
             decels: Samples::default(),
             headways: Samples::default(),
@@ -213,6 +217,7 @@ impl CfRollout {
             .filter(|l| l.pos_m.is_finite() && l.speed_m_s.is_finite())
         {
             self.speeds.push(l.speed_m_s, w);
+            self.lead_speeds.push(l.speed_m_s, w);
             self.lead_accel = 0.0;
             if let Some((t0, v0)) = self.last_lead {
                 let dt = t - t0;
@@ -278,13 +283,15 @@ impl Default for CfRollout {
     }
 }
 
-/// One vehicle of the rollout: rear bumper, speed, and its acceleration as last
-/// observed (carried over the rollout's first second).
+/// One vehicle of the rollout: rear bumper, speed, its acceleration as last
+/// observed (carried over the rollout's first second) and its driver's
+/// desired speed as estimated.
 #[derive(Debug, Clone, Copy)]
 struct Car {
     rear: f64,
     v: f64,
     accel: f64,
+    desired_m_s: f64,
 }
 
 impl Predictor for CfRollout {
@@ -296,6 +303,10 @@ impl Predictor for CfRollout {
         let Some(lead) = obs
             .preceding
             .filter(|l| l.pos_m.is_finite() && l.speed_m_s.is_finite())
+            .map(|l| VehicleObs {
+                speed_m_s: l.speed_m_s.max(0.0),
+                ..l
+            })
         else {
             // Nothing in sight: a phantom far ahead at the ego's speed, as constant-speed.
             let v = obs.ego.speed_m_s;
@@ -312,6 +323,13 @@ impl Predictor for CfRollout {
         };
         // The chain ahead of the lead: connected vehicles whose rear is ahead of the
         // lead's front (the lead itself, if connected, is thereby skipped).
+        // Nobody is assumed to want to drive slower than it does now; the lead
+        // as its own record says, the others as the drivers seen say.
+        let est = self.estimate();
+        let lead_desired = self
+            .lead_speeds
+            .estimate(0.95, self.cfg.prior.desired_speed_m_s, (8.0, 40.0))
+            .max(lead.speed_m_s);
         let mut ahead: Vec<(Car, &[Fix])> = obs
             .connected
             .iter()
@@ -321,6 +339,7 @@ impl Predictor for CfRollout {
                     rear: c.pos_m - len,
                     v: c.speed_m_s.max(0.0),
                     accel: self.tracks.accel(&c.id),
+                    desired_m_s: est.desired_speed_m_s.max(c.speed_m_s),
                 };
                 (car, self.tracks.get(&c.id))
             })
@@ -332,10 +351,10 @@ impl Predictor for CfRollout {
         // following the far one through them would close the gap in the rollout.
         let lead_car = Car {
             rear: lead.pos_m,
-            v: lead.speed_m_s.max(0.0),
+            v: lead.speed_m_s,
             accel: self.lead_accel,
+            desired_m_s: lead_desired,
         };
-        let est = self.estimate();
         let mut chain = Vec::new();
         let mut follower = lead_car;
         for (c, past) in ahead {
@@ -356,17 +375,15 @@ impl Predictor for CfRollout {
             .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
             .collect();
         let queue = self.unseen_queue(&chain, &plans, t0);
-        // Nobody is assumed to want to drive slower than the lead does now.
-        let mut base = self.estimate();
-        base.desired_speed_m_s = base.desired_speed_m_s.max(lead.speed_m_s);
         let mut runs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(MEMBERS.len());
         for m in MEMBERS {
+            // The member's desired speed scales every driver's own.
             let idm = Idm {
-                desired_speed_m_s: base.desired_speed_m_s * m[0],
-                headway_s: base.headway_s * m[1],
-                accel_m_s2: base.accel_m_s2 * m[2],
-                decel_m_s2: base.decel_m_s2 * m[3],
-                standstill_gap_m: base.standstill_gap_m,
+                desired_speed_m_s: m[0],
+                headway_s: est.headway_s * m[1],
+                accel_m_s2: est.accel_m_s2 * m[2],
+                decel_m_s2: est.decel_m_s2 * m[3],
+                standstill_gap_m: est.standstill_gap_m,
             };
             runs.push(self.roll(&chain, &pasts, &plans, queue, idm, t0, n, dt_s));
         }
@@ -447,6 +464,7 @@ impl CfRollout {
 
     /// Roll `chain` (front-most first, the lead last; `pasts` their observed
     /// tracks) forward `n` grid points of `dt`; the lead's positions and speeds.
+    /// `idm`'s desired speed is a factor on each vehicle's own.
     /// Every vehicle drives the IDM towards what stands on its own road (closed
     /// stop lines; for the front-most one the unseen queue); a follower then keeps
     /// Newell's bound behind the vehicle ahead, rear_i(s) ≤ rear_{i−1}(s − τ) −
@@ -520,7 +538,15 @@ impl CfRollout {
                 };
                 let waiting =
                     me.v < 0.1 && clear_since[i].is_none_or(|c| t - c < self.cfg.reaction_s);
-                let mut a = if waiting { 0.0 } else { idm.accel(me.v, ahead) };
+                let driver = Idm {
+                    desired_speed_m_s: idm.desired_speed_m_s * me.desired_m_s,
+                    ..idm
+                };
+                let mut a = if waiting {
+                    0.0
+                } else {
+                    driver.accel(me.v, ahead)
+                };
                 // The measured acceleration carries over the first second.
                 let w = (-(k as f64 * dt)).exp();
                 a = w * me.accel + (1.0 - w) * a;
@@ -528,7 +554,7 @@ impl CfRollout {
                 next[i] = Car {
                     rear: me.rear + 0.5 * (me.v + v) * dt,
                     v,
-                    accel: me.accel,
+                    ..me
                 };
                 if i > 0 {
                     let s = (k + 1) as f64 - tau / dt; // the shifted time, in steps

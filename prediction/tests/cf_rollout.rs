@@ -175,3 +175,20 @@ fn a_standing_lead_moves_off_a_wave_lag_after_the_vehicle_ahead_did() {
     // the lead was as far behind as now: the lead trails its track.
     assert!(pred.pos_m.windows(2).all(|w| w[1] >= w[0] - 1e-9));
 }
+
+#[test]
+fn a_lead_cruising_among_faster_connected_drivers_keeps_its_own_speed() {
+    // Far ahead (not followed), a connected vehicle cruises at 25 m/s; the
+    // lead has held 20 m/s for ten seconds: its driver wants 20, not 25.
+    let mut p = CfRollout::default();
+    let mut pred = None;
+    for k in 0..10 {
+        let t = 100.0 + k as f64;
+        let lead = (20.0 * k as f64, 20.0);
+        let mut o = lead_behind(t, lead, (lead.0 + 300.0 + 5.0 * k as f64, 25.0));
+        o.signals.clear();
+        pred = Some(p.predict(&o, 10.0, 0.2));
+    }
+    let v_end = *pred.unwrap().speed_m_s.last().unwrap();
+    assert!((v_end - 20.0).abs() < 0.3, "{v_end}");
+}
