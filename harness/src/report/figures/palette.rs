@@ -101,6 +101,8 @@ fn known_shade(kind: StrategyKind, preset: &str) -> Option<usize> {
         (K::RelaxedNmpc, "ukf-pw") => 0,
         (K::RelaxedNmpc, "cf-rollout") => 3,
         (K::RelaxedNmpc, "cf-rollout-cv0") => 4,
+        (K::RelaxedNmpc, "oracle") => 1,
+        (K::RelaxedNmpc, "constant-speed") => 2,
         (K::DpMpc, "coarse") => 1,
         (K::DpMpc, "paper-fit") => 2,
         (K::DpMpc, "fine") => 3,
