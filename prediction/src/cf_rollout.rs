@@ -23,50 +23,16 @@
 //! Positions: the lead is observed at its rear bumper; connected vehicles (as
 //! broadcast) at their front, with an assumed length [`CfRolloutConfig::length_m`].
 
+mod idm;
+mod roll;
 mod tracks;
 
 use crate::config::PwConfig;
 use crate::spat::SignalPlan;
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor, VehicleObs};
-use tracks::{rear_at, Fix, Tracks};
-
-/// Intelligent-driver-model parameters of one driver.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Idm {
-    pub desired_speed_m_s: f64,
-    pub headway_s: f64,
-    pub accel_m_s2: f64,
-    pub decel_m_s2: f64,
-    pub standstill_gap_m: f64,
-}
-
-impl Idm {
-    /// Acceleration at speed `v` behind an obstacle `gap` ahead moving at `v_ahead`
-    /// (`None`: free road), in the IDM+ form (Schakel, Knoop and van Arem 2010):
-    /// the smaller of the free-road and the interaction term instead of their
-    /// difference. The plain IDM's equilibrium gap grows without bound as `v`
-    /// nears the desired speed, so a lead cruising with its platoon would be
-    /// predicted to drop back from the car ahead that it in fact follows closely.
-    fn accel(&self, v: f64, ahead: Option<(f64, f64)>) -> f64 {
-        let free = 1.0 - (v / self.desired_speed_m_s.max(0.1)).powi(4);
-        let Some((gap, v_ahead)) = ahead else {
-            return self.accel_m_s2 * free;
-        };
-        let dv = v - v_ahead;
-        let s_star = self.standstill_gap_m
-            + (v * self.headway_s + v * dv / (2.0 * (self.accel_m_s2 * self.decel_m_s2).sqrt()))
-                .max(0.0);
-        let ratio = (s_star / gap.max(0.1)).powi(2);
-        // A standing obstacle (a stop line, a queue's tail) keeps the IDM's own
-        // braking approach, which the minimum would delay.
-        let a = if v_ahead < 0.1 {
-            free - ratio
-        } else {
-            free.min(1.0 - ratio)
-        };
-        (self.accel_m_s2 * a).max(-9.0)
-    }
-}
+pub use idm::Idm;
+use roll::Car;
+use tracks::{Fix, Tracks};
 
 /// Settings of `cf-rollout`; the priors are what a new car would assume of
 /// urban traffic before it has seen any.
@@ -283,17 +249,6 @@ impl Default for CfRollout {
     }
 }
 
-/// One vehicle of the rollout: rear bumper, speed, its acceleration as last
-/// observed (carried over the rollout's first second) and its driver's
-/// desired speed as estimated.
-#[derive(Debug, Clone, Copy)]
-struct Car {
-    rear: f64,
-    v: f64,
-    accel: f64,
-    desired_m_s: f64,
-}
-
 impl Predictor for CfRollout {
     fn predict(&mut self, obs: &Observation, horizon_s: f64, dt_s: f64) -> LeadPrediction {
         self.absorb(obs);
@@ -404,214 +359,5 @@ impl Predictor for CfRollout {
             sigma_pos_m: sigma,
             source: "cf-rollout".into(),
         }
-    }
-}
-
-/// A queue of vehicles the ego cannot see, standing ahead of the front-most
-/// observed vehicle until `release_s`: its tail (a rear bumper) at `tail_m`.
-#[derive(Debug, Clone, Copy)]
-struct Queue {
-    tail_m: f64,
-    release_s: f64,
-}
-
-impl CfRollout {
-    /// The queue ahead of the chain's front-most vehicle that its own motion
-    /// gives away (nothing observed is directly ahead of it): a vehicle
-    /// stopped, or braking to stop, well before a stop line stands behind
-    /// unseen cars. They leave one after the other once the line opens,
-    /// `STARTUP_S` apart, a jam spacing each.
-    fn unseen_queue(&self, chain: &[Car], plans: &[SignalPlan], t0: f64) -> Option<Queue> {
-        const STARTUP_S: f64 = 1.5;
-        let lead = *chain.first()?;
-        let front = lead.rear + self.cfg.length_m;
-        let line = plans
-            .iter()
-            .map(|p| p.pos_m)
-            .filter(|&x| x > front + 8.0 && x < front + 250.0)
-            .min_by(f64::total_cmp)?;
-        let b = -lead.accel;
-        let stop_at = if lead.v < 1.0 {
-            front
-        } else if b > 0.3 {
-            front + lead.v * lead.v / (2.0 * b)
-        } else {
-            return None;
-        };
-        if stop_at > line - 8.0 {
-            return None;
-        }
-        let jam = self.jam_spacing_m();
-        let ahead = ((line - stop_at) / jam).floor().max(1.0);
-        let opens = plans
-            .iter()
-            .filter(|p| (p.pos_m - line).abs() < 1e-6)
-            .filter_map(|p| p.closed.map(|(_, until)| until))
-            .fold(t0, f64::max);
-        let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
-        let release_s = if lead.v < 1.0 && !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0))
-        {
-            // Green already: the start-up wave has been travelling since it opened.
-            t0 + STARTUP_S
-        } else {
-            opens + ahead * STARTUP_S
-        };
-        Some(Queue {
-            tail_m: stop_at + self.cfg.prior.standstill_gap_m,
-            release_s,
-        })
-    }
-
-    /// Roll `chain` (front-most first, the lead last; `pasts` their observed
-    /// tracks) forward `n` grid points of `dt`; the lead's positions and speeds.
-    /// `idm`'s desired speed is a factor on each vehicle's own.
-    /// Every vehicle drives the IDM towards what stands on its own road (closed
-    /// stop lines; for the front-most one the unseen queue); a follower then keeps
-    /// Newell's bound behind the vehicle ahead, rear_i(s) ≤ rear_{i−1}(s − τ) −
-    /// δ + e_i: τ the drivers' headway, δ the jam spacing, e_i ≥ 0 how much
-    /// closer than the bound it is now (the bound holds relative to the present;
-    /// a follower is never pushed back). Before t0, rear_{i−1} is its track.
-    #[allow(clippy::too_many_arguments)]
-    fn roll(
-        &self,
-        chain: &[Car],
-        pasts: &[&[Fix]],
-        plans: &[SignalPlan],
-        queue: Option<Queue>,
-        idm: Idm,
-        t0: f64,
-        n: usize,
-        dt: f64,
-    ) -> (Vec<f64>, Vec<f64>) {
-        let len = self.cfg.length_m;
-        let (tau, delta) = (idm.headway_s, self.jam_spacing_m());
-        let observed = |i: usize, ts: f64| {
-            let c = chain[i];
-            let now = Fix {
-                t: t0,
-                rear: c.rear,
-                v: c.v,
-            };
-            rear_at(pasts[i], ts.min(t0), now)
-        };
-        let excess: Vec<f64> = (0..chain.len())
-            .map(|i| match i {
-                0 => 0.0,
-                _ => (chain[i].rear - (observed(i - 1, t0 - tau) - delta)).max(0.0),
-            })
-            .collect();
-        let mut cars = chain.to_vec();
-        let last = cars.len() - 1;
-        // Rollout positions of every vehicle, for the shifted bound.
-        let mut rolled: Vec<Vec<f64>> = cars.iter().map(|c| vec![c.rear]).collect();
-        // A stopped driver moves off a reaction time after what held it moved or
-        // cleared (start-up wave of a queue): since when each one's way is clear.
-        let mut clear_since: Vec<Option<f64>> = vec![None; cars.len()];
-        let (mut pos, mut speed) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        for k in 0..n {
-            pos.push(cars[last].rear);
-            speed.push(cars[last].v);
-            if k + 1 == n {
-                break;
-            }
-            let t = t0 + k as f64 * dt;
-            let mut next = cars.clone();
-            for i in 0..cars.len() {
-                let me = cars[i];
-                let front = me.rear + len;
-                let mut ahead = None;
-                if let Some(q) = queue.filter(|q| i == 0 && t < q.release_s) {
-                    ahead = Some(((q.tail_m - front).max(0.1), 0.0));
-                }
-                for p in plans.iter().filter(|p| p.closed_at(t)) {
-                    let dist = p.pos_m - front;
-                    let can_stop = dist > me.v * me.v / (2.0 * self.cfg.stop_decel_m_s2);
-                    if dist > -0.5 && can_stop && ahead.is_none_or(|(g, _)| dist < g) {
-                        ahead = Some((dist.max(0.1), 0.0));
-                    }
-                }
-                let blocked = ahead.is_some_and(|(g, v_ahead)| v_ahead < 0.1 && g < 30.0);
-                clear_since[i] = if blocked {
-                    None
-                } else {
-                    clear_since[i].or(Some(t))
-                };
-                let waiting =
-                    me.v < 0.1 && clear_since[i].is_none_or(|c| t - c < self.cfg.reaction_s);
-                let driver = Idm {
-                    desired_speed_m_s: idm.desired_speed_m_s * me.desired_m_s,
-                    ..idm
-                };
-                let mut a = if waiting {
-                    0.0
-                } else {
-                    driver.accel(me.v, ahead)
-                };
-                // The measured acceleration carries over the first second.
-                let w = (-(k as f64 * dt)).exp();
-                a = w * me.accel + (1.0 - w) * a;
-                let v = (me.v + a * dt).max(0.0);
-                next[i] = Car {
-                    rear: me.rear + 0.5 * (me.v + v) * dt,
-                    v,
-                    ..me
-                };
-                if i > 0 {
-                    let s = (k + 1) as f64 - tau / dt; // the shifted time, in steps
-                    let ahead_then = if s < 0.0 {
-                        observed(i - 1, t0 + s * dt)
-                    } else {
-                        let j = s.floor() as usize;
-                        let r = &rolled[i - 1];
-                        let r1 = r.get(j + 1).copied().unwrap_or(next[i - 1].rear);
-                        r[j] + (s - j as f64) * (r1 - r[j])
-                    };
-                    let bound = (ahead_then - delta + excess[i]).max(me.rear);
-                    if next[i].rear > bound {
-                        next[i].v = ((bound - me.rear) / dt).min(v.max(me.v));
-                        next[i].rear = bound;
-                    }
-                }
-            }
-            for (r, c) in rolled.iter_mut().zip(&next) {
-                r.push(c.rear);
-            }
-            cars = next;
-        }
-        (pos, speed)
-    }
-}
-
-#[cfg(test)]
-mod idm_tests {
-    use super::*;
-
-    fn idm() -> Idm {
-        Idm {
-            desired_speed_m_s: 14.0,
-            headway_s: 1.2,
-            accel_m_s2: 1.5,
-            decel_m_s2: 2.0,
-            standstill_gap_m: 2.0,
-        }
-    }
-
-    #[test]
-    fn a_car_near_its_desired_speed_keeps_following_at_its_headway() {
-        // 13.5 m/s behind a car at the same speed, at the headway gap s0 + v T = 18.2 m:
-        // the IDM+ holds (the plain IDM would brake at 1.5 (1 - 0.86 - 1) = -1.3 m/s^2).
-        let a = idm().accel(13.5, Some((2.0 + 13.5 * 1.2, 13.5)));
-        assert!(a.abs() < 0.25, "{a}");
-        // Closer than the headway it brakes, on a free road it accelerates.
-        assert!(idm().accel(13.5, Some((10.0, 13.5))) < -1.0);
-        assert!(idm().accel(10.0, None) > 0.5);
-    }
-
-    #[test]
-    fn a_standing_obstacle_keeps_the_idms_braking_approach() {
-        // 12 m/s, 60 m before a stop line: the IDM brakes already (s* = 2 + 14.4 + 41.6).
-        let a = idm().accel(12.0, Some((60.0, 0.0)));
-        let plain = 1.5 * ((1.0 - (12.0f64 / 14.0).powi(4)) - (57.97f64 / 60.0).powi(2));
-        assert!((a - plain).abs() < 0.05 && a < -0.5, "{a} vs {plain}");
     }
 }

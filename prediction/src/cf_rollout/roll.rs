@@ -1,0 +1,199 @@
+//! The rollout of `cf-rollout`: the observed chain driven forward over the
+//! horizon (IDM on each vehicle's own road, Newell's bound behind the vehicle
+//! ahead), and the queue nobody broadcasts that the front-most vehicle's
+//! braking gives away.
+
+use super::tracks::{rear_at, Fix};
+use super::{CfRollout, Idm};
+use crate::spat::SignalPlan;
+
+/// One vehicle of the rollout: rear bumper, speed, its acceleration as last
+/// observed (carried over the rollout's first second) and its driver's
+/// desired speed as estimated.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Car {
+    pub(super) rear: f64,
+    pub(super) v: f64,
+    pub(super) accel: f64,
+    pub(super) desired_m_s: f64,
+}
+
+/// A queue of vehicles the ego cannot see, standing ahead of the front-most
+/// observed vehicle until `release_s`: its tail (a rear bumper) at `tail_m`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Queue {
+    tail_m: f64,
+    release_s: f64,
+}
+
+impl CfRollout {
+    /// The queue ahead of the chain's front-most vehicle that its own motion
+    /// gives away (nothing observed is directly ahead of it): a vehicle
+    /// stopped, or braking to stop, well before a stop line stands behind
+    /// unseen cars. They leave one after the other once the line opens,
+    /// `STARTUP_S` apart, a jam spacing each.
+    pub(super) fn unseen_queue(
+        &self,
+        chain: &[Car],
+        plans: &[SignalPlan],
+        t0: f64,
+    ) -> Option<Queue> {
+        const STARTUP_S: f64 = 1.5;
+        let lead = *chain.first()?;
+        let front = lead.rear + self.cfg.length_m;
+        let line = plans
+            .iter()
+            .map(|p| p.pos_m)
+            .filter(|&x| x > front + 8.0 && x < front + 250.0)
+            .min_by(f64::total_cmp)?;
+        let b = -lead.accel;
+        let stop_at = if lead.v < 1.0 {
+            front
+        } else if b > 0.3 {
+            front + lead.v * lead.v / (2.0 * b)
+        } else {
+            return None;
+        };
+        if stop_at > line - 8.0 {
+            return None;
+        }
+        let jam = self.jam_spacing_m();
+        let ahead = ((line - stop_at) / jam).floor().max(1.0);
+        let opens = plans
+            .iter()
+            .filter(|p| (p.pos_m - line).abs() < 1e-6)
+            .filter_map(|p| p.closed.map(|(_, until)| until))
+            .fold(t0, f64::max);
+        let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
+        let release_s = if lead.v < 1.0 && !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0))
+        {
+            // Green already: the start-up wave has been travelling since it opened.
+            t0 + STARTUP_S
+        } else {
+            opens + ahead * STARTUP_S
+        };
+        Some(Queue {
+            tail_m: stop_at + self.cfg.prior.standstill_gap_m,
+            release_s,
+        })
+    }
+
+    /// Roll `chain` (front-most first, the lead last; `pasts` their observed
+    /// tracks) forward `n` grid points of `dt`; the lead's positions and speeds.
+    /// `idm`'s desired speed is a factor on each vehicle's own.
+    /// Every vehicle drives the IDM towards what stands on its own road (closed
+    /// stop lines; for the front-most one the unseen queue); a follower then keeps
+    /// Newell's bound behind the vehicle ahead, rear_i(s) ≤ rear_{i−1}(s − τ) −
+    /// δ + e_i: τ the drivers' headway, δ the jam spacing, e_i ≥ 0 how much
+    /// closer than the bound it is now (the bound holds relative to the present;
+    /// a follower is never pushed back). Before t0, rear_{i−1} is its track.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn roll(
+        &self,
+        chain: &[Car],
+        pasts: &[&[Fix]],
+        plans: &[SignalPlan],
+        queue: Option<Queue>,
+        idm: Idm,
+        t0: f64,
+        n: usize,
+        dt: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let len = self.cfg.length_m;
+        let (tau, delta) = (idm.headway_s, self.jam_spacing_m());
+        let observed = |i: usize, ts: f64| {
+            let c = chain[i];
+            let now = Fix {
+                t: t0,
+                rear: c.rear,
+                v: c.v,
+            };
+            rear_at(pasts[i], ts.min(t0), now)
+        };
+        let excess: Vec<f64> = (0..chain.len())
+            .map(|i| match i {
+                0 => 0.0,
+                _ => (chain[i].rear - (observed(i - 1, t0 - tau) - delta)).max(0.0),
+            })
+            .collect();
+        let mut cars = chain.to_vec();
+        let last = cars.len() - 1;
+        // Rollout positions of every vehicle, for the shifted bound.
+        let mut rolled: Vec<Vec<f64>> = cars.iter().map(|c| vec![c.rear]).collect();
+        // A stopped driver moves off a reaction time after what held it moved or
+        // cleared (start-up wave of a queue): since when each one's way is clear.
+        let mut clear_since: Vec<Option<f64>> = vec![None; cars.len()];
+        let (mut pos, mut speed) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for k in 0..n {
+            pos.push(cars[last].rear);
+            speed.push(cars[last].v);
+            if k + 1 == n {
+                break;
+            }
+            let t = t0 + k as f64 * dt;
+            let mut next = cars.clone();
+            for i in 0..cars.len() {
+                let me = cars[i];
+                let front = me.rear + len;
+                let mut ahead = None;
+                if let Some(q) = queue.filter(|q| i == 0 && t < q.release_s) {
+                    ahead = Some(((q.tail_m - front).max(0.1), 0.0));
+                }
+                for p in plans.iter().filter(|p| p.closed_at(t)) {
+                    let dist = p.pos_m - front;
+                    let can_stop = dist > me.v * me.v / (2.0 * self.cfg.stop_decel_m_s2);
+                    if dist > -0.5 && can_stop && ahead.is_none_or(|(g, _)| dist < g) {
+                        ahead = Some((dist.max(0.1), 0.0));
+                    }
+                }
+                let blocked = ahead.is_some_and(|(g, v_ahead)| v_ahead < 0.1 && g < 30.0);
+                clear_since[i] = if blocked {
+                    None
+                } else {
+                    clear_since[i].or(Some(t))
+                };
+                let waiting =
+                    me.v < 0.1 && clear_since[i].is_none_or(|c| t - c < self.cfg.reaction_s);
+                let driver = Idm {
+                    desired_speed_m_s: idm.desired_speed_m_s * me.desired_m_s,
+                    ..idm
+                };
+                let mut a = if waiting {
+                    0.0
+                } else {
+                    driver.accel(me.v, ahead)
+                };
+                // The measured acceleration carries over the first second.
+                let w = (-(k as f64 * dt)).exp();
+                a = w * me.accel + (1.0 - w) * a;
+                let v = (me.v + a * dt).max(0.0);
+                next[i] = Car {
+                    rear: me.rear + 0.5 * (me.v + v) * dt,
+                    v,
+                    ..me
+                };
+                if i > 0 {
+                    let s = (k + 1) as f64 - tau / dt; // the shifted time, in steps
+                    let ahead_then = if s < 0.0 {
+                        observed(i - 1, t0 + s * dt)
+                    } else {
+                        let j = s.floor() as usize;
+                        let r = &rolled[i - 1];
+                        let r1 = r.get(j + 1).copied().unwrap_or(next[i - 1].rear);
+                        r[j] + (s - j as f64) * (r1 - r[j])
+                    };
+                    let bound = (ahead_then - delta + excess[i]).max(me.rear);
+                    if next[i].rear > bound {
+                        next[i].v = ((bound - me.rear) / dt).min(v.max(me.v));
+                        next[i].rear = bound;
+                    }
+                }
+            }
+            for (r, c) in rolled.iter_mut().zip(&next) {
+                r.push(c.rear);
+            }
+            cars = next;
+        }
+        (pos, speed)
+    }
+}
