@@ -13,7 +13,8 @@
 //!
 //! The IDM parameters are the *drivers'*, which no car is told: they are estimated
 //! online from what has been observed so far (desired speed from the fastest
-//! speeds seen, acceleration and braking from the lead's observed speed changes,
+//! speeds seen, the lead's own for the lead; acceleration and braking from the
+//! lead's observed speed changes; jam spacing from standing neighbours;
 //! time headway from observed pairs of connected vehicles following each other),
 //! starting from stated urban priors. Uncertainty comes from a fixed ensemble of
 //! parameter perturbations around the estimate: σ at each step is the spread of
