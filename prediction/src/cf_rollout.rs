@@ -33,7 +33,7 @@ use crate::spat::SignalPlan;
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor, VehicleObs};
 pub use idm::Idm;
 use roll::Car;
-use tracks::{Fix, Tracks};
+use tracks::{accel_between, Fix, Tracks};
 
 /// Settings of `cf-rollout`; the priors are what a new car would assume of
 /// urban traffic before it has seen any.
@@ -186,16 +186,15 @@ impl CfRollout {
             self.speeds.push(l.speed_m_s, w);
             self.lead_speeds.push(l.speed_m_s, w);
             self.lead_accel = 0.0;
-            if let Some((t0, v0)) = self.last_lead {
-                let dt = t - t0;
-                if dt > 0.05 && dt < 3.0 {
-                    let a = (l.speed_m_s - v0) / dt;
-                    self.lead_accel = a.clamp(-9.0, 5.0);
-                    if a > 0.2 && v0 < 0.5 * self.estimate().desired_speed_m_s {
-                        self.accels.push(a, w);
-                    } else if a < -0.5 {
-                        self.decels.push(-a, w);
-                    }
+            if let Some((then, a)) = self
+                .last_lead
+                .and_then(|then| Some((then, accel_between(then, (t, l.speed_m_s))?)))
+            {
+                self.lead_accel = a.clamp(-9.0, 5.0);
+                if a > 0.2 && then.1 < 0.5 * self.estimate().desired_speed_m_s {
+                    self.accels.push(a, w);
+                } else if a < -0.5 {
+                    self.decels.push(-a, w);
                 }
             }
             self.last_lead = Some((t, l.speed_m_s));
@@ -330,7 +329,8 @@ impl Predictor for CfRollout {
             .iter()
             .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
             .collect();
-        let queue = self.unseen_queue(&chain, &plans, t0);
+        let jam_m = self.jam_spacing_m();
+        let queue = self.unseen_queue(&chain, &plans, jam_m, t0);
         let mut runs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(MEMBERS.len());
         for m in MEMBERS {
             // The member's desired speed scales every driver's own.
@@ -341,7 +341,7 @@ impl Predictor for CfRollout {
                 decel_m_s2: est.decel_m_s2 * m[3],
                 standstill_gap_m: est.standstill_gap_m,
             };
-            runs.push(self.roll(&chain, &pasts, &plans, queue, idm, t0, n, dt_s));
+            runs.push(self.roll(&chain, &pasts, &plans, queue, idm, jam_m, t0, n, dt_s));
         }
         let (pos, speed) = runs[0].clone();
         let sigma = (0..n)

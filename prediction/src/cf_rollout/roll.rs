@@ -31,11 +31,12 @@ impl CfRollout {
     /// gives away (nothing observed is directly ahead of it): a vehicle
     /// stopped, or braking to stop, well before a stop line stands behind
     /// unseen cars. They leave one after the other once the line opens,
-    /// `STARTUP_S` apart, a jam spacing each.
+    /// `STARTUP_S` apart, a jam spacing `jam_m` each.
     pub(super) fn unseen_queue(
         &self,
         chain: &[Car],
         plans: &[SignalPlan],
+        jam_m: f64,
         t0: f64,
     ) -> Option<Queue> {
         const STARTUP_S: f64 = 1.5;
@@ -57,8 +58,7 @@ impl CfRollout {
         if stop_at > line - 8.0 {
             return None;
         }
-        let jam = self.jam_spacing_m();
-        let ahead = ((line - stop_at) / jam).floor().max(1.0);
+        let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
         let opens = plans
             .iter()
             .filter(|p| (p.pos_m - line).abs() < 1e-6)
@@ -84,7 +84,7 @@ impl CfRollout {
     /// Every vehicle drives the IDM towards what stands on its own road (closed
     /// stop lines; for the front-most one the unseen queue); a follower then keeps
     /// Newell's bound behind the vehicle ahead, rear_i(s) ≤ rear_{i−1}(s − τ) −
-    /// δ + e_i: τ the drivers' headway, δ the jam spacing, e_i ≥ 0 how much
+    /// δ + e_i: τ the drivers' headway, δ the jam spacing `jam_m`, e_i ≥ 0 how much
     /// closer than the bound it is now (the bound holds relative to the present;
     /// a follower is never pushed back). Before t0, rear_{i−1} is its track.
     #[allow(clippy::too_many_arguments)]
@@ -95,12 +95,13 @@ impl CfRollout {
         plans: &[SignalPlan],
         queue: Option<Queue>,
         idm: Idm,
+        jam_m: f64,
         t0: f64,
         n: usize,
         dt: f64,
     ) -> (Vec<f64>, Vec<f64>) {
         let len = self.cfg.length_m;
-        let (tau, delta) = (idm.headway_s, self.jam_spacing_m());
+        let (tau, delta) = (idm.headway_s, jam_m);
         let observed = |i: usize, ts: f64| {
             let c = chain[i];
             let now = Fix {

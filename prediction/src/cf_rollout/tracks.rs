@@ -42,12 +42,17 @@ impl Tracks {
     /// when they are more than 3 s apart).
     pub fn accel(&self, id: &str) -> f64 {
         match self.get(id) {
-            [.., a, b] if b.t - a.t > 0.05 && b.t - a.t < 3.0 => {
-                ((b.v - a.v) / (b.t - a.t)).clamp(-9.0, 5.0)
-            }
+            [.., a, b] => accel_between((a.t, a.v), (b.t, b.v)).map_or(0.0, |x| x.clamp(-9.0, 5.0)),
             _ => 0.0,
         }
     }
+}
+
+/// The acceleration between two (time, speed) samples, unless they are under
+/// 0.05 s or 3 s and more apart (too close to tell, or too far to be one move).
+pub fn accel_between(then: (f64, f64), now: (f64, f64)) -> Option<f64> {
+    let dt = now.0 - then.0;
+    (dt > 0.05 && dt < 3.0).then(|| (now.1 - then.1) / dt)
 }
 
 /// The rear position at `ts` (≤ the last fix's time) along `fixes`, linear
