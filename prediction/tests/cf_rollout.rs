@@ -192,3 +192,27 @@ fn a_lead_cruising_among_faster_connected_drivers_keeps_its_own_speed() {
     let v_end = *pred.unwrap().speed_m_s.last().unwrap();
     assert!((v_end - 20.0).abs() < 0.3, "{v_end}");
 }
+
+#[test]
+fn a_lead_moving_off_at_a_green_is_not_held_behind_a_queue() {
+    // The lead stood 60 m before a line that is now green, and has started to
+    // move: what stood ahead of it is discharging, no queue is left to wait for.
+    let at = |t: f64, x: f64, v: f64| {
+        let mut o = approaching_red(60.0, v);
+        o.time_s = t;
+        o.preceding = Some(VehicleObs {
+            pos_m: x,
+            speed_m_s: v,
+        });
+        o.signals[0].pos_m = 20.0 + 5.0 + 60.0;
+        o.signals[0].phase = Phase::Green;
+        o
+    };
+    let mut p = CfRollout::default();
+    p.predict(&at(99.0, 20.0, 0.0), 10.0, 0.2);
+    let pred = p.predict(&at(100.0, 20.4, 0.8), 10.0, 0.2);
+    // At 0.8 m/s and speeding up it covers more than 2 m in 2 s; held behind
+    // an unseen queue's tail 2 m ahead it would have braked to a stop.
+    assert!(pred.pos_m[10] > 20.4 + 2.0, "{:?}", &pred.pos_m[..11]);
+    assert!(pred.speed_m_s[10] > 0.8);
+}

@@ -31,7 +31,8 @@ impl CfRollout {
     /// gives away (nothing observed is directly ahead of it): a vehicle
     /// stopped, or braking to stop, well before a stop line stands behind
     /// unseen cars. They leave one after the other once the line opens,
-    /// `STARTUP_S` apart, a jam spacing `jam_m` each.
+    /// `STARTUP_S` apart, a jam spacing `jam_m` each. A vehicle already
+    /// moving off at a green has none left ahead of it to wait for.
     pub(super) fn unseen_queue(
         &self,
         chain: &[Car],
@@ -48,6 +49,11 @@ impl CfRollout {
             .filter(|&x| x > front + 8.0 && x < front + 250.0)
             .min_by(f64::total_cmp)?;
         let b = -lead.accel;
+        let green = !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0));
+        if green && lead.accel > 0.2 {
+            // Moving off at a green: what stood ahead of it is discharging.
+            return None;
+        }
         let stop_at = if lead.v < 1.0 {
             front
         } else if b > 0.3 {
