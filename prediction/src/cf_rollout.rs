@@ -7,9 +7,9 @@
 //! than the vehicle ahead was τ earlier, a jam spacing δ back. Chaining IDM
 //! followers compounds the model's lag at every link (a queue's discharge came
 //! out 30–50 m slow at 10 s with all vehicles connected); Newell's shift reads the
-//! car ahead's own observed track for the first τ seconds instead. The front-most
-//! observed vehicle may stand behind vehicles nobody broadcasts: the queue its
-//! own braking gives away before a red is placed ahead of it.
+//! car ahead's own observed track for the first τ seconds instead. Any observed
+//! vehicle may stand behind vehicles nobody broadcasts: the queue its own
+//! braking gives away before a red is placed ahead of it.
 //!
 //! The IDM parameters are the *drivers'*, which no car is told: they are estimated
 //! online from what has been observed so far (desired speed from the fastest
@@ -330,7 +330,10 @@ impl Predictor for CfRollout {
             .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
             .collect();
         let jam_m = self.jam_spacing_m();
-        let queue = self.unseen_queue(&chain, &plans, jam_m, t0);
+        let queues: Vec<Option<roll::Queue>> = chain
+            .iter()
+            .map(|&c| self.unseen_queue(c, &plans, jam_m, t0))
+            .collect();
         let mut runs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(MEMBERS.len());
         for m in MEMBERS {
             // The member's desired speed scales every driver's own.
@@ -341,7 +344,7 @@ impl Predictor for CfRollout {
                 decel_m_s2: est.decel_m_s2 * m[3],
                 standstill_gap_m: est.standstill_gap_m,
             };
-            runs.push(self.roll(&chain, &pasts, &plans, queue, idm, jam_m, t0, n, dt_s));
+            runs.push(self.roll(&chain, &pasts, &plans, &queues, idm, jam_m, t0, n, dt_s));
         }
         let (pos, speed) = runs[0].clone();
         let sigma = (0..n)

@@ -216,3 +216,26 @@ fn a_lead_moving_off_at_a_green_is_not_held_behind_a_queue() {
     assert!(pred.pos_m[10] > 20.4 + 2.0, "{:?}", &pred.pos_m[..11]);
     assert!(pred.speed_m_s[10] > 0.8);
 }
+
+#[test]
+fn a_lead_braking_before_a_red_stops_where_its_braking_says_behind_cars_nobody_broadcasts() {
+    // The lead brakes at 1.5 m/s² from 6.7 m/s, 60 m before a red; the
+    // connected vehicle 21 m ahead of its front creeps on at 2.4 m/s (a car
+    // nobody broadcasts stands between them). The lead's braking says it stops
+    // about 15 m on: following the connected vehicle to the line it would not.
+    let at = |t: f64, x: f64, v: f64, cv: f64| {
+        let mut o = lead_behind(t, (x, v), (cv, 2.4));
+        o.signals[0].pos_m = 65.0;
+        o
+    };
+    let mut p = CfRollout::default();
+    p.predict(&at(99.0, -7.4, 8.2, 23.6), 10.0, 0.2);
+    let pred = p.predict(&at(100.0, 0.0, 6.7, 26.0 + 5.0), 10.0, 0.2);
+    let stop = 6.7 * 6.7 / (2.0 * 1.5); // the lead's rear stops here
+    let end = *pred.pos_m.last().unwrap();
+    assert!(
+        end < stop + 4.0,
+        "the lead ends at {end:.1} m, its braking says {stop:.1}"
+    );
+    assert!(*pred.speed_m_s.last().unwrap() < 0.5);
+}

@@ -1,7 +1,6 @@
 //! The rollout of `cf-rollout`: the observed chain driven forward over the
 //! horizon (IDM on each vehicle's own road, Newell's bound behind the vehicle
-//! ahead), and the queue nobody broadcasts that the front-most vehicle's
-//! braking gives away.
+//! ahead), and the queue that each vehicle's own braking gives away.
 
 use super::tracks::{rear_at, Fix};
 use super::{CfRollout, Idm};
@@ -27,37 +26,36 @@ pub(super) struct Queue {
 }
 
 impl CfRollout {
-    /// The queue ahead of the chain's front-most vehicle that its own motion
-    /// gives away (nothing observed is directly ahead of it): a vehicle
+    /// The queue ahead of `car` that its own motion gives away: a vehicle
     /// stopped, or braking to stop, well before a stop line stands behind
-    /// unseen cars. They leave one after the other once the line opens,
+    /// cars, seen or not (every car of the chain gets its own: between two
+    /// observed ones there may be cars nobody broadcasts). They leave one after the other once the line opens,
     /// `STARTUP_S` apart, a jam spacing `jam_m` each. A vehicle already
     /// moving off at a green has none left ahead of it to wait for.
     pub(super) fn unseen_queue(
         &self,
-        chain: &[Car],
+        car: Car,
         plans: &[SignalPlan],
         jam_m: f64,
         t0: f64,
     ) -> Option<Queue> {
         const STARTUP_S: f64 = 1.5;
-        let lead = *chain.first()?;
-        let front = lead.rear + self.cfg.length_m;
+        let front = car.rear + self.cfg.length_m;
         let line = plans
             .iter()
             .map(|p| p.pos_m)
             .filter(|&x| x > front + 8.0 && x < front + 250.0)
             .min_by(f64::total_cmp)?;
-        let b = -lead.accel;
+        let b = -car.accel;
         let green = !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0));
-        if green && lead.accel > 0.2 {
+        if green && car.accel > 0.2 {
             // Moving off at a green: what stood ahead of it is discharging.
             return None;
         }
-        let stop_at = if lead.v < 1.0 {
+        let stop_at = if car.v < 1.0 {
             front
         } else if b > 0.3 {
-            front + lead.v * lead.v / (2.0 * b)
+            front + car.v * car.v / (2.0 * b)
         } else {
             return None;
         };
@@ -71,7 +69,7 @@ impl CfRollout {
             .filter_map(|p| p.closed.map(|(_, until)| until))
             .fold(t0, f64::max);
         let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
-        let release_s = if lead.v < 1.0 && !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0))
+        let release_s = if car.v < 1.0 && !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0))
         {
             // Green already: the start-up wave has been travelling since it opened.
             t0 + STARTUP_S
@@ -88,7 +86,7 @@ impl CfRollout {
     /// tracks) forward `n` grid points of `dt`; the lead's positions and speeds.
     /// `idm`'s desired speed is a factor on each vehicle's own.
     /// Every vehicle drives the IDM towards what stands on its own road (closed
-    /// stop lines; for the front-most one the unseen queue); a follower then keeps
+    /// stop lines, the queue its own braking gives away); a follower then keeps
     /// Newell's bound behind the vehicle ahead, rear_i(s) ≤ rear_{i−1}(s − τ) −
     /// δ + e_i: τ the drivers' headway, δ the jam spacing `jam_m`, e_i ≥ 0 how much
     /// closer than the bound it is now (the bound holds relative to the present;
@@ -99,7 +97,7 @@ impl CfRollout {
         chain: &[Car],
         pasts: &[&[Fix]],
         plans: &[SignalPlan],
-        queue: Option<Queue>,
+        queues: &[Option<Queue>],
         idm: Idm,
         jam_m: f64,
         t0: f64,
@@ -143,7 +141,7 @@ impl CfRollout {
                 let me = cars[i];
                 let front = me.rear + len;
                 let mut ahead = None;
-                if let Some(q) = queue.filter(|q| i == 0 && t < q.release_s) {
+                if let Some(q) = queues[i].filter(|q| t < q.release_s) {
                     ahead = Some(((q.tail_m - front).max(0.1), 0.0));
                 }
                 for p in plans.iter().filter(|p| p.closed_at(t)) {
