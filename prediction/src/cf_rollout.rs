@@ -21,6 +21,10 @@
 //! the members' lead positions plus a floor for the sensor error, so the MPCs'
 //! β·σ band keeps a σ. Everything is deterministic (no random draws).
 //!
+//! A lead lost from sight (a sensor outage) is carried on from where it was last
+//! sensed for up to [`OUTAGE_BRIDGE_S`], its σ widened; only then is the road
+//! ahead taken as empty.
+//!
 //! Positions: the lead is observed at its rear bumper; connected vehicles (as
 //! broadcast) at their front, with an assumed length [`CfRolloutConfig::length_m`].
 
@@ -76,6 +80,10 @@ impl Default for CfRolloutConfig {
         }
     }
 }
+
+/// A lead unseen for up to this long [s] is carried on from where it was last
+/// sensed; after that the road ahead counts as empty.
+const OUTAGE_BRIDGE_S: f64 = 3.0;
 
 /// Ensemble multipliers on (desired speed, headway, accel, decel): the nominal
 /// member first, then one-at-a-time and paired perturbations.
@@ -133,6 +141,8 @@ pub struct CfRollout {
     /// Jam spacings (front to front) seen between standing neighbours.
     jams: Samples,
     last_lead: Option<(f64, f64)>,
+    /// The lead as last sensed (time, rear, speed), to bridge a sensor outage.
+    last_seen: Option<(f64, f64, f64)>,
     lead_accel: f64,
     tracks: Tracks,
     yellow: PwConfig,
@@ -149,6 +159,7 @@ impl CfRollout {
             headways: Samples::default(),
             jams: Samples::default(),
             last_lead: None,
+            last_seen: None,
             lead_accel: 0.0,
             tracks: Tracks::default(),
             yellow: PwConfig::default(),
@@ -198,6 +209,7 @@ impl CfRollout {
                 }
             }
             self.last_lead = Some((t, l.speed_m_s));
+            self.last_seen = Some((t, l.pos_m, l.speed_m_s.max(0.0)));
         } else {
             self.last_lead = None;
         }
@@ -255,14 +267,30 @@ impl Predictor for CfRollout {
         let n = (horizon_s / dt_s).round() as usize + 1;
         let t0 = obs.time_s;
         let len = self.cfg.length_m;
-        let Some(lead) = obs
+        // A lead lost from sight for a moment (a sensor outage) is still there:
+        // it is carried on at its last sensed speed, its σ widened by how far a
+        // braking driver could have got from that in the time.
+        let sensed = obs
             .preceding
-            .filter(|l| l.pos_m.is_finite() && l.speed_m_s.is_finite())
-            .map(|l| VehicleObs {
-                speed_m_s: l.speed_m_s.max(0.0),
-                ..l
-            })
-        else {
+            .filter(|l| l.pos_m.is_finite() && l.speed_m_s.is_finite());
+        let (lead, unseen_s) = match (sensed, self.last_seen) {
+            (Some(l), _) => (
+                Some(VehicleObs {
+                    speed_m_s: l.speed_m_s.max(0.0),
+                    ..l
+                }),
+                0.0,
+            ),
+            (None, Some((ts, x, v))) if t0 - ts <= OUTAGE_BRIDGE_S => (
+                Some(VehicleObs {
+                    pos_m: x + v * (t0 - ts),
+                    speed_m_s: v,
+                }),
+                t0 - ts,
+            ),
+            (None, _) => (None, 0.0),
+        };
+        let Some(lead) = lead else {
             // Nothing in sight: a phantom far ahead at the ego's speed, as constant-speed.
             let v = obs.ego.speed_m_s;
             return LeadPrediction {
@@ -352,7 +380,10 @@ impl Predictor for CfRollout {
                 let mean = runs.iter().map(|r| r.0[k]).sum::<f64>() / runs.len() as f64;
                 let var =
                     runs.iter().map(|r| (r.0[k] - mean).powi(2)).sum::<f64>() / runs.len() as f64;
-                var.sqrt() + self.cfg.sigma_floor_m + self.cfg.sigma_rate_m_s * k as f64 * dt_s
+                var.sqrt()
+                    + self.cfg.sigma_floor_m
+                    + self.cfg.sigma_rate_m_s * k as f64 * dt_s
+                    + 0.5 * est.decel_m_s2 * unseen_s * unseen_s
             })
             .collect();
         LeadPrediction {

@@ -239,3 +239,34 @@ fn a_lead_braking_before_a_red_stops_where_its_braking_says_behind_cars_nobody_b
     );
     assert!(*pred.speed_m_s.last().unwrap() < 0.5);
 }
+
+#[test]
+fn a_lead_lost_from_sight_for_a_moment_is_carried_on_not_replaced_by_an_empty_road() {
+    // Sensed at 15 m/s, then the sensor drops out: the lead is still there,
+    // 15 m on a second later, with a wider σ; only a long outage empties the road.
+    let at = |t: f64, x: f64| {
+        let mut o = approaching_red(60.0, 15.0);
+        o.signals.clear();
+        o.time_s = t;
+        o.preceding = Some(VehicleObs {
+            pos_m: x,
+            speed_m_s: 15.0,
+        });
+        o
+    };
+    let mut p = CfRollout::default();
+    p.predict(&at(99.0, 20.0), 10.0, 0.2);
+    let seen = p.predict(&at(100.0, 35.0), 10.0, 0.2);
+    let mut lost = at(101.0, 50.0);
+    lost.preceding = None;
+    let bridged = p.predict(&lost, 10.0, 0.2);
+    assert!(
+        (bridged.pos_m[0] - 50.0).abs() < 1e-6,
+        "{}",
+        bridged.pos_m[0]
+    );
+    assert!(bridged.sigma_pos_m[0] > seen.sigma_pos_m[0]);
+    lost.time_s = 104.5;
+    let empty = p.predict(&lost, 10.0, 0.2);
+    assert!(empty.pos_m[0] >= 500.0, "{}", empty.pos_m[0]);
+}
