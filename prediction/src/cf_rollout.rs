@@ -22,7 +22,7 @@
 //! β·σ band keeps a σ. Everything is deterministic (no random draws).
 //!
 //! A lead lost from sight (a sensor outage) is carried on from where it was last
-//! sensed for up to [`OUTAGE_BRIDGE_S`], its σ widened; only then is the road
+//! sensed for a few seconds (`OUTAGE_BRIDGE_S`), its σ widened; only then is the road
 //! ahead taken as empty.
 //!
 //! Positions: the lead is observed at its rear bumper; connected vehicles (as
