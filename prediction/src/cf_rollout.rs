@@ -375,6 +375,7 @@ impl Predictor for CfRollout {
             runs.push(self.roll(&chain, &pasts, &plans, &queues, idm, jam_m, t0, n, dt_s));
         }
         let (pos, speed) = runs[0].clone();
+        let unseen_sigma_m = 0.5 * est.decel_m_s2 * unseen_s * unseen_s;
         let sigma = (0..n)
             .map(|k| {
                 let mean = runs.iter().map(|r| r.0[k]).sum::<f64>() / runs.len() as f64;
@@ -383,7 +384,7 @@ impl Predictor for CfRollout {
                 var.sqrt()
                     + self.cfg.sigma_floor_m
                     + self.cfg.sigma_rate_m_s * k as f64 * dt_s
-                    + 0.5 * est.decel_m_s2 * unseen_s * unseen_s
+                    + unseen_sigma_m
             })
             .collect();
         LeadPrediction {

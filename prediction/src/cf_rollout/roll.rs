@@ -29,9 +29,10 @@ impl CfRollout {
     /// The queue ahead of `car` that its own motion gives away: a vehicle
     /// stopped, or braking to stop, well before a stop line stands behind
     /// cars, seen or not (every car of the chain gets its own: between two
-    /// observed ones there may be cars nobody broadcasts). They leave one after the other once the line opens,
-    /// `STARTUP_S` apart, a jam spacing `jam_m` each. A vehicle already
-    /// moving off at a green has none left ahead of it to wait for.
+    /// observed ones there may be cars nobody broadcasts). They leave one after
+    /// the other once the line opens, `STARTUP_S` apart, a jam spacing `jam_m`
+    /// each. A vehicle already moving off at a green has none left ahead of it
+    /// to wait for.
     pub(super) fn unseen_queue(
         &self,
         car: Car,
@@ -47,7 +48,8 @@ impl CfRollout {
             .filter(|&x| x > front + 8.0 && x < front + 250.0)
             .min_by(f64::total_cmp)?;
         let b = -car.accel;
-        let green = !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0));
+        let at_line = || plans.iter().filter(move |p| p.pos_m == line);
+        let green = !at_line().any(|p| p.closed_at(t0));
         if green && car.accel > 0.2 {
             // Moving off at a green: what stood ahead of it is discharging.
             return None;
@@ -63,14 +65,11 @@ impl CfRollout {
             return None;
         }
         let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
-        let opens = plans
-            .iter()
-            .filter(|p| (p.pos_m - line).abs() < 1e-6)
+        let opens = at_line()
             .filter_map(|p| p.closed.map(|(_, until)| until))
             .fold(t0, f64::max);
         let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
-        let release_s = if car.v < 1.0 && !plans.iter().any(|p| p.pos_m == line && p.closed_at(t0))
-        {
+        let release_s = if car.v < 1.0 && green {
             // Green already: the start-up wave has been travelling since it opened.
             t0 + STARTUP_S
         } else {
