@@ -3,8 +3,9 @@
 //! energies differ by a quarter, which would flatten both on one axis). A line per
 //! (strategy, degradation kind) through the oracle (RMSE 0) and its levels, in the
 //! strategy's fixed colour, dash = kind; each real predictor a marker of its own
-//! shape in the strategy's colour, labelled with its name; the full-trip `dp` a
-//! grey line.
+//! shape in the strategy's colour, named by the legend (text beside the markers
+//! sat on each other where two predictors' RMSEs are close); the full-trip `dp`
+//! a grey line.
 
 use super::super::plot::{pe, render};
 use super::super::prediction_value::Cell;
@@ -133,16 +134,6 @@ pub fn draw(cells: &[Cell], dir: &Path) -> Result<String> {
                     6,
                     colour(&c.point.strategy),
                 )?;
-                let font = ("sans-serif", 12)
-                    .into_font()
-                    .color(&colour(&c.point.strategy));
-                let px = x_hi * 0.012;
-                ch.draw_series([Text::new(
-                    c.point.predictor.clone(),
-                    (at.0 + px, at.1),
-                    font,
-                )])
-                .map_err(pe)?;
             }
         }
         legend(&side, &rows)
