@@ -218,6 +218,34 @@ fn a_lead_moving_off_at_a_green_is_not_held_behind_a_queue() {
 }
 
 #[test]
+fn a_lead_braking_into_a_queue_after_the_green_is_not_held_all_horizon() {
+    // The line ahead turned green; the lead still brakes (2 m/s² from 8 m/s),
+    // 60 m before it, into the tail of the queue that is starting to move.
+    // The queue its braking gives away is discharging: the lead slows, then
+    // moves on. Held until the end of the *next* red (the only closing a green's
+    // plan holds), it would stand still from about 16 m on.
+    let at = |t: f64, x: f64, v: f64| {
+        let mut o = approaching_red(60.0, v);
+        o.time_s = t;
+        o.preceding = Some(VehicleObs {
+            pos_m: x,
+            speed_m_s: v,
+        });
+        o.signals[0].pos_m = 20.0 + 5.0 + 60.0;
+        o.signals[0].phase = Phase::Green;
+        o.signals[0].time_to_change_s = Some(40.0);
+        o
+    };
+    let mut p = CfRollout::default();
+    p.predict(&at(99.0, 11.0, 10.0), 10.0, 0.2);
+    let pred = p.predict(&at(100.0, 20.0, 8.0), 10.0, 0.2);
+    let stop = 20.0 + 8.0 * 8.0 / (2.0 * 2.0); // where its braking would stop it
+    let end = *pred.pos_m.last().unwrap();
+    assert!(end > stop + 10.0, "the lead ends at {end:.1} m, held at {stop:.1}");
+    assert!(*pred.speed_m_s.last().unwrap() > 2.0);
+}
+
+#[test]
 fn a_lead_braking_before_a_red_stops_where_its_braking_says_behind_cars_nobody_broadcasts() {
     // The lead brakes at 1.5 m/s² from 6.7 m/s, 60 m before a red; the
     // connected vehicle 21 m ahead of its front creeps on at 2.4 m/s (a car

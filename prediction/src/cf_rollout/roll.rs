@@ -64,15 +64,18 @@ impl CfRollout {
         if stop_at > line - 8.0 {
             return None;
         }
-        let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
-        let opens = at_line()
-            .filter_map(|p| p.closed.map(|(_, until)| until))
-            .fold(t0, f64::max);
-        let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
-        let release_s = if car.v < 1.0 && green {
-            // Green already: the start-up wave has been travelling since it opened.
+        let release_s = if green {
+            // Green already: the start-up wave has been travelling since it
+            // opened, whether this car stands or still rolls up to the tail.
+            // (A green's plan holds only the *next* red, whose end is no
+            // release time: a car braking into the tail was held all horizon.)
             t0 + STARTUP_S
         } else {
+            let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
+            let opens = at_line()
+                .filter_map(|p| p.closed.map(|(_, until)| until))
+                .fold(t0, f64::max);
+            let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
             opens + ahead * STARTUP_S
         };
         Some(Queue {
