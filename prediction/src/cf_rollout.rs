@@ -358,10 +358,13 @@ impl Predictor for CfRollout {
             .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
             .collect();
         let jam_m = self.jam_spacing_m();
-        let queues: Vec<Option<roll::Queue>> = chain
+        let mut queues: Vec<Option<roll::Queue>> = chain
             .iter()
             .map(|&c| self.unseen_queue(c, &plans, jam_m, t0))
             .collect();
+        if queues[0].is_none() {
+            queues[0] = self.traffic_queue(chain[0], &plans, jam_m, t0);
+        }
         let mut runs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(MEMBERS.len());
         for m in MEMBERS {
             // The member's desired speed scales every driver's own.

@@ -95,6 +95,20 @@ fn the_lead_stops_at_a_red_it_can_stop_for_and_runs_one_it_cannot() {
 }
 
 #[test]
+fn a_lead_cruising_to_a_red_stops_behind_the_cars_that_reach_it_first() {
+    // 100 m before a line red for 30 s, at 12 m/s: the cars nobody broadcasts
+    // ahead of the lead (about one per 21 m at the drivers' prior headway)
+    // reach the line first, and the lead stops at the tail of their queue,
+    // not at the line itself.
+    let mut p = CfRollout::default();
+    let pred = p.predict(&approaching_red(100.0, 12.0), 10.0, 0.2);
+    let line = 20.0 + 100.0; // the lead's rear when its front is at the line
+    let end = *pred.pos_m.last().unwrap();
+    assert!(end < line - 2.0 * 7.5, "the lead ends at {end:.1} m, the line at {line}");
+    assert!(end > 20.0 + 40.0, "{end:.1}");
+}
+
+#[test]
 fn with_nothing_in_sight_it_predicts_a_phantom_far_ahead() {
     let mut obs = approaching_red(60.0, 10.0);
     obs.preceding = None;

@@ -25,6 +25,9 @@ pub(super) struct Queue {
     release_s: f64,
 }
 
+/// A queue's cars move off this far apart once its line opens [s].
+const STARTUP_S: f64 = 1.5;
+
 impl CfRollout {
     /// The queue ahead of `car` that its own motion gives away: a vehicle
     /// stopped, or braking to stop, well before a stop line stands behind
@@ -40,7 +43,6 @@ impl CfRollout {
         jam_m: f64,
         t0: f64,
     ) -> Option<Queue> {
-        const STARTUP_S: f64 = 1.5;
         let front = car.rear + self.cfg.length_m;
         let line = plans
             .iter()
@@ -81,6 +83,37 @@ impl CfRollout {
         Some(Queue {
             tail_m: stop_at + self.cfg.prior.standstill_gap_m,
             release_s,
+        })
+    }
+
+    /// The queue the traffic itself implies ahead of the chain's front-most
+    /// vehicle `car`: it is seldom the first in line. Cars nobody broadcasts are
+    /// taken to drive ahead of it at the spacing of the drivers' prior headway
+    /// at its speed (the learnt headway is no measure of density: it is drawn
+    /// from connected pairs with unseen cars between them), and those that
+    /// reach the nearest closed line before it opens stand there, a jam
+    /// spacing `jam_m` apart, leaving `STARTUP_S` apart once it opens.
+    pub(super) fn traffic_queue(
+        &self,
+        car: Car,
+        plans: &[SignalPlan],
+        jam_m: f64,
+        t0: f64,
+    ) -> Option<Queue> {
+        let len = self.cfg.length_m;
+        let front = car.rear + len;
+        let (line, until) = plans
+            .iter()
+            .filter(|p| p.closed_at(t0) && p.pos_m > front + 8.0)
+            .map(|p| (p.pos_m, p.closed.map_or(f64::INFINITY, |c| c.1)))
+            .min_by(|a, b| a.0.total_cmp(&b.0))?;
+        let opens = if until.is_finite() { until } else { t0 + 1e3 };
+        let spacing_m = len + self.cfg.prior.standstill_gap_m + self.cfg.prior.headway_s * car.v;
+        let arriving = (line - front).min(car.v.max(5.0) * (opens - t0));
+        let n = (arriving / spacing_m).floor();
+        (n >= 1.0).then(|| Queue {
+            tail_m: line - (n - 1.0) * jam_m - len,
+            release_s: opens + n * STARTUP_S,
         })
     }
 
