@@ -111,7 +111,7 @@ impl CfRollout {
         let spacing_m = len + self.cfg.prior.standstill_gap_m + self.cfg.prior.headway_s * car.v;
         let arriving = (line - front).min(car.v.max(5.0) * (opens - t0));
         let n = (arriving / spacing_m).floor();
-        (n >= 1.0).then(|| Queue {
+        (n >= 1.0).then_some(Queue {
             tail_m: line - (n - 1.0) * jam_m - len,
             release_s: opens + n * STARTUP_S,
         })
