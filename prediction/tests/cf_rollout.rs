@@ -104,7 +104,10 @@ fn a_lead_cruising_to_a_red_stops_behind_the_cars_that_reach_it_first() {
     let pred = p.predict(&approaching_red(100.0, 12.0), 10.0, 0.2);
     let line = 20.0 + 100.0; // the lead's rear when its front is at the line
     let end = *pred.pos_m.last().unwrap();
-    assert!(end < line - 2.0 * 7.5, "the lead ends at {end:.1} m, the line at {line}");
+    assert!(
+        end < line - 2.0 * 7.5,
+        "the lead ends at {end:.1} m, the line at {line}"
+    );
     assert!(end > 20.0 + 40.0, "{end:.1}");
 }
 
@@ -255,7 +258,10 @@ fn a_lead_braking_into_a_queue_after_the_green_is_not_held_all_horizon() {
     let pred = p.predict(&at(100.0, 20.0, 8.0), 10.0, 0.2);
     let stop = 20.0 + 8.0 * 8.0 / (2.0 * 2.0); // where its braking would stop it
     let end = *pred.pos_m.last().unwrap();
-    assert!(end > stop + 10.0, "the lead ends at {end:.1} m, held at {stop:.1}");
+    assert!(
+        end > stop + 10.0,
+        "the lead ends at {end:.1} m, held at {stop:.1}"
+    );
     assert!(*pred.speed_m_s.last().unwrap() > 2.0);
 }
 
