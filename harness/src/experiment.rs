@@ -93,6 +93,12 @@ pub struct StrategySpec {
     /// into their key.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub guard: bool,
+    /// Lets this entry's strategy brake beyond its service limit, down to the
+    /// friction brakes, on a cycle where the service limit could not keep d_min
+    /// behind the lead it predicts ([`ecoshift_strategies::emergency`]). Off by
+    /// default; set, runs hash it into their key.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub emergency_braking: bool,
     #[serde(default)]
     pub settings: toml::Table,
 }
@@ -110,6 +116,7 @@ impl StrategySpec {
             prediction_error: None,
             cv_share: None,
             guard: false,
+            emergency_braking: false,
             settings,
         }
     }
@@ -244,9 +251,10 @@ fn check_distinct_presets(exp: &Experiment, path: &Path) -> Result<()> {
                 || o.prediction_error != s.prediction_error
                 || o.cv_share != s.cv_share
                 || o.guard != s.guard
+                || o.emergency_braking != s.emergency_braking
             {
                 bail!(
-                    "{}: strategies[{i}]: `{}` preset `{}` is already strategies[{j}] with other settings, predictor, prediction_error, cv_share, guard or safety_filter; give this entry its own `preset` name",
+                    "{}: strategies[{i}]: `{}` preset `{}` is already strategies[{j}] with other settings, predictor, prediction_error, cv_share, guard, emergency_braking or safety_filter; give this entry its own `preset` name",
                     path.display(),
                     s.kind.name(),
                     s.preset

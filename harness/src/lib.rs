@@ -18,6 +18,8 @@
 pub mod cli;
 #[cfg(test)]
 mod cv_share_tests;
+#[cfg(test)]
+mod emergency_tests;
 pub mod experiment;
 pub mod export;
 pub mod figure_inputs;

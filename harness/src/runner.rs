@@ -18,6 +18,7 @@ use ecoshift_models::vehicle_override::{load_with_overrides, FieldOverride};
 use ecoshift_models::Vehicle;
 use ecoshift_prediction::eval::with_cv_share;
 use ecoshift_prediction::{GuardConfig, Guarded};
+use ecoshift_strategies::emergency::EmergencyBraking;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -175,6 +176,10 @@ pub fn execute(spec: &RunSpec, exp_name: &str, paths: &Paths, cache: &Cache) -> 
             .kind
             .build(&spec.strategy.settings, &spec.loop_settings.grid())
             .map_err(anyhow::Error::msg)?;
+        if spec.strategy.emergency_braking {
+            let d_min = spec.loop_settings.spacing().d_min_m;
+            strategy = Box::new(EmergencyBraking::new(strategy, d_min));
+        }
         let mut predictor = spec
             .predictor
             .build_with(&sc, spec.strategy.prediction_error, spec.seed)

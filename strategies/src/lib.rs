@@ -16,6 +16,8 @@
 //!   stage costs and policy).
 //! * [`nmpc`]: `nmpc` (fixed-ratio NLP by SQP over warm-started active-set QPs) and `relaxed-nmpc`.
 //! * [`enumerate`]: `enum`, gear-schedule enumeration with exact fixed-gear subproblems.
+//! * [`emergency`]: any strategy allowed to brake beyond its service limit when
+//!   that limit can no longer keep d_min behind the predicted lead.
 //! * [`external`]: `external`, any program as a controller over the JSON-lines
 //!   protocol of `docs/protocol.md`.
 //! * [`error`]: the crate's one error type (bad input only; outcomes are statuses).
@@ -28,6 +30,7 @@
 pub mod bnb;
 pub mod dp;
 pub mod dp_mpc;
+pub mod emergency;
 pub mod enumerate;
 pub mod error;
 pub mod export;

@@ -58,6 +58,9 @@ impl RunSpec {
         if self.strategy.guard {
             h.update("guard");
         }
+        if self.strategy.emergency_braking {
+            h.update("emergency_braking");
+        }
         format!("{:x}", h.finalize())[..10].to_owned()
     }
     /// The hash a plain run had before the optional fields (a variant's

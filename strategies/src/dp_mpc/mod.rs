@@ -48,6 +48,9 @@ use std::time::Instant;
 /// The cached stage-cost table and what it was built for.
 struct Table {
     vehicle: String,
+    /// The acceleration limits its transitions span (widened in an emergency,
+    /// [`crate::emergency`]).
+    accel_limits: (f64, f64),
     soc: f64,
     transitions: Transitions,
     /// The same with the comfort price folded in (the backward recursion's costs).
@@ -61,6 +64,9 @@ pub struct DpMpc {
     dp: Resolved<DpSettings>,
     relaxed: Resolved<DpSettings>,
     table: Option<Table>,
+    /// The table of the other acceleration limits last used (emergency cycles
+    /// come and go; each switch would otherwise rebuild).
+    spare: Option<Table>,
     /// Table builds so far (1 per run unless the SOC drifts or the vehicle changes).
     pub table_builds: usize,
 }
@@ -126,6 +132,7 @@ impl DpMpc {
             relaxed: on(relaxed)?,
             settings,
             table: None,
+            spare: None,
             table_builds: 0,
         })
     }
@@ -136,18 +143,31 @@ impl DpMpc {
 
     /// Build (or keep) the stage-cost table for this vehicle and SOC.
     fn ensure_table(&mut self, vehicle: &Vehicle, grid: &StateGrid, soc: f64) {
-        let fresh = self.table.as_ref().is_some_and(|t| {
-            t.vehicle == vehicle.name() && (t.soc - soc).abs() <= self.settings.soc_rebuild_tol
-        });
-        if fresh {
+        let lim = &vehicle.config.limits;
+        let accel_limits = (lim.accel_min_m_s2, lim.accel_max_m_s2);
+        let tol = self.settings.soc_rebuild_tol;
+        let fits = |t: &Option<Table>| {
+            t.as_ref().is_some_and(|t| {
+                t.vehicle == vehicle.name()
+                    && t.accel_limits == accel_limits
+                    && (t.soc - soc).abs() <= tol
+            })
+        };
+        if fits(&self.table) {
+            return;
+        }
+        if fits(&self.spare) {
+            std::mem::swap(&mut self.table, &mut self.spare);
             return;
         }
         let t = Instant::now();
         let transitions = Transitions::build_with(grid, vehicle, soc, self.settings.cost_model);
         let w = self.settings.accel_weight;
         let priced = (w > 0.0).then(|| transitions.with_accel_price(grid, w));
+        self.spare = self.table.take();
         self.table = Some(Table {
             vehicle: vehicle.name().to_owned(),
+            accel_limits,
             soc,
             transitions,
             priced,

@@ -120,6 +120,11 @@ fn known_shade(kind: StrategyKind, preset: &str) -> Option<usize> {
         (_, "guard") => 2,
         // The braking-safe spacing rows (lead-guard.toml).
         (_, "brake-safe") => 3,
+        // The same allowed to brake beyond the service limit (lead-guard.toml).
+        (K::Follower, "eb") => 1,
+        (K::DpMpc, "eb") => 3,
+        (K::Enum, "brake-safe-eb") => 1,
+        (_, "brake-safe-eb") => 4,
         (K::External, "casadi-nmpc") => 1,
         (K::External, "hello-time-gap") => 2,
         _ => return None,
