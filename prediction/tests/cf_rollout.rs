@@ -210,21 +210,24 @@ fn a_lead_cruising_among_faster_connected_drivers_keeps_its_own_speed() {
     assert!((v_end - 20.0).abs() < 0.3, "{v_end}");
 }
 
+/// The lead at `x` with speed `v` at time `t`, its line 60 m ahead green.
+fn lead_before_a_green(t: f64, x: f64, v: f64) -> Observation {
+    let mut o = approaching_red(60.0, v);
+    o.time_s = t;
+    o.preceding = Some(VehicleObs {
+        pos_m: x,
+        speed_m_s: v,
+    });
+    o.signals[0].pos_m = 20.0 + 5.0 + 60.0;
+    o.signals[0].phase = Phase::Green;
+    o
+}
+
 #[test]
 fn a_lead_moving_off_at_a_green_is_not_held_behind_a_queue() {
     // The lead stood 60 m before a line that is now green, and has started to
     // move: what stood ahead of it is discharging, no queue is left to wait for.
-    let at = |t: f64, x: f64, v: f64| {
-        let mut o = approaching_red(60.0, v);
-        o.time_s = t;
-        o.preceding = Some(VehicleObs {
-            pos_m: x,
-            speed_m_s: v,
-        });
-        o.signals[0].pos_m = 20.0 + 5.0 + 60.0;
-        o.signals[0].phase = Phase::Green;
-        o
-    };
+    let at = lead_before_a_green;
     let mut p = CfRollout::default();
     p.predict(&at(99.0, 20.0, 0.0), 10.0, 0.2);
     let pred = p.predict(&at(100.0, 20.4, 0.8), 10.0, 0.2);
@@ -242,14 +245,7 @@ fn a_lead_braking_into_a_queue_after_the_green_is_not_held_all_horizon() {
     // moves on. Held until the end of the *next* red (the only closing a green's
     // plan holds), it would stand still from about 16 m on.
     let at = |t: f64, x: f64, v: f64| {
-        let mut o = approaching_red(60.0, v);
-        o.time_s = t;
-        o.preceding = Some(VehicleObs {
-            pos_m: x,
-            speed_m_s: v,
-        });
-        o.signals[0].pos_m = 20.0 + 5.0 + 60.0;
-        o.signals[0].phase = Phase::Green;
+        let mut o = lead_before_a_green(t, x, v);
         o.signals[0].time_to_change_s = Some(40.0);
         o
     };

@@ -31,8 +31,8 @@ pub const EMERGENCY_JERK_M_S3: f64 = -25.0;
 pub struct EmergencyBraking {
     inner: Box<dyn Strategy>,
     d_min_m: f64,
-    /// The vehicle with widened braking limits (built on first need; a run has
-    /// one vehicle).
+    /// The vehicle with widened braking limits (built on first need, dropped
+    /// at `begin`: a run has one vehicle).
     widened: Option<Vehicle>,
 }
 
@@ -90,29 +90,32 @@ pub fn service_limit_too_weak(input: &PlanInput<'_>, d_min_m: f64) -> bool {
     false
 }
 
+/// The vehicle to plan this cycle on when the service limit is too weak
+/// (widened once per run into `slot`), else `None`.
+fn widened_for<'a>(
+    slot: &'a mut Option<Vehicle>,
+    input: &PlanInput<'_>,
+    d_min_m: f64,
+) -> Option<&'a Vehicle> {
+    service_limit_too_weak(input, d_min_m)
+        .then(|| &*slot.get_or_insert_with(|| widen(input.vehicle)))
+}
+
 impl Strategy for EmergencyBraking {
     fn plan(&mut self, input: &PlanInput<'_>) -> Plan {
-        if !service_limit_too_weak(input, self.d_min_m) {
+        let Some(vehicle) = widened_for(&mut self.widened, input, self.d_min_m) else {
             return self.inner.plan(input);
-        }
-        let veh = self.widened.get_or_insert_with(|| widen(input.vehicle));
-        let mut plan = self.inner.plan(&PlanInput {
-            vehicle: veh,
-            ..*input
-        });
+        };
+        let mut plan = self.inner.plan(&PlanInput { vehicle, ..*input });
         plan.stats.extra.insert("emergency_braking".into(), 1.0);
         plan
     }
 
     fn prepare(&mut self, input: &PlanInput<'_>) {
-        if !service_limit_too_weak(input, self.d_min_m) {
-            return self.inner.prepare(input);
+        match widened_for(&mut self.widened, input, self.d_min_m) {
+            Some(vehicle) => self.inner.prepare(&PlanInput { vehicle, ..*input }),
+            None => self.inner.prepare(input),
         }
-        let veh = self.widened.get_or_insert_with(|| widen(input.vehicle));
-        self.inner.prepare(&PlanInput {
-            vehicle: veh,
-            ..*input
-        });
     }
 
     fn needs_oracle(&self) -> bool {
@@ -120,6 +123,7 @@ impl Strategy for EmergencyBraking {
     }
 
     fn begin(&mut self, vehicle: &Vehicle, time_limit_s: f64) {
+        self.widened = None;
         self.inner.begin(vehicle, time_limit_s)
     }
 

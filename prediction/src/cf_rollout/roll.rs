@@ -28,6 +28,16 @@ pub(super) struct Queue {
 /// A queue's cars move off this far apart once its line opens [s].
 const STARTUP_S: f64 = 1.5;
 
+/// When a line closed until `until` opens, seen from `t0`: a red with no known
+/// end is taken to stay beyond any horizon.
+fn opening_time(until: f64, t0: f64) -> f64 {
+    if until.is_finite() {
+        until
+    } else {
+        t0 + 1e3
+    }
+}
+
 impl CfRollout {
     /// The queue ahead of `car` that its own motion gives away: a vehicle
     /// stopped, or braking to stop, well before a stop line stands behind
@@ -74,10 +84,10 @@ impl CfRollout {
             t0 + STARTUP_S
         } else {
             let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
-            let opens = at_line()
+            let until = at_line()
                 .filter_map(|p| p.closed.map(|(_, until)| until))
                 .fold(t0, f64::max);
-            let opens = if opens.is_finite() { opens } else { t0 + 1e3 };
+            let opens = opening_time(until, t0);
             opens + ahead * STARTUP_S
         };
         Some(Queue {
@@ -107,7 +117,7 @@ impl CfRollout {
             .filter(|p| p.closed_at(t0) && p.pos_m > front + 8.0)
             .map(|p| (p.pos_m, p.closed.map_or(f64::INFINITY, |c| c.1)))
             .min_by(|a, b| a.0.total_cmp(&b.0))?;
-        let opens = if until.is_finite() { until } else { t0 + 1e3 };
+        let opens = opening_time(until, t0);
         let spacing_m = len + self.cfg.prior.standstill_gap_m + self.cfg.prior.headway_s * car.v;
         let arriving = (line - front).min(car.v.max(5.0) * (opens - t0));
         let n = (arriving / spacing_m).floor();
