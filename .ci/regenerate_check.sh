@@ -56,3 +56,11 @@ if [[ $fail -ne 0 ]]; then
     exit 1
 fi
 echo "ok: $SUITE/$RUN regenerates to the committed files"
+
+# 3. The noise-floor replay (scenarios/generate/noise_floor.py) lines up with the
+# committed run: SUMO's saved state at T holds the FCD of T - 0.1 s, and a replay
+# off by one step departs by ~1.5 m already at 1 s.
+python3 scenarios/generate/noise_floor.py "$SUITE" --run "$RUN" --replicates 2 \
+    --max-replay-error-m 0.2 --out "$tmp/floor.md"
+grep "replay − committed" "$tmp/floor.md"
+echo "ok: the noise-floor replay of $SUITE/$RUN follows the committed run"

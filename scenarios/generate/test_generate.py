@@ -14,6 +14,7 @@ from unittest import mock
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import noise_floor  # noqa: E402
 import paper_sumo  # noqa: E402
 import postprocess  # noqa: E402
 import sumo_run  # noqa: E402
@@ -69,6 +70,23 @@ class Checks(unittest.TestCase):
         self.assertEqual(postprocess.phase_at(self.tls["J1"], 12.0), "y")
         self.assertEqual(postprocess.phase_at(self.tls["J1"], 20.0), "r")
         self.assertEqual(postprocess.phase_at(self.tls["J1"], 40.0), "G")
+
+
+class NoiseFloor(unittest.TestCase):
+    def test_prediction_times_follow_the_eval_protocol(self):
+        # Every 1 s from the ego's start, while t + 10 s is within the lead's trace.
+        ts = noise_floor.prediction_times(12.3, 40.0)
+        self.assertEqual(ts[0], 12.3)
+        self.assertEqual(ts[-1], 29.3)
+        self.assertEqual(len(ts), 18)
+        self.assertEqual(noise_floor.prediction_times(35.0, 40.0), [])
+
+    def test_the_floor_is_the_pooled_variance(self):
+        var = {h: [1.0, 3.0] for h in noise_floor.HORIZONS}
+        bias = {h: [0.0, 0.0] for h in noise_floor.HORIZONS}
+        with mock.patch.object(noise_floor.sumo_run, "sumo_version", return_value="x"):
+            md = noise_floor.to_markdown("s", {"run-01": (var, bias)}, 3, 1.0)
+        self.assertIn("| pooled | **1.41** |", md)
 
 
 class Specs(unittest.TestCase):
