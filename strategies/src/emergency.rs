@@ -46,14 +46,25 @@ impl EmergencyBraking {
     }
 }
 
+/// The hardest braking `v` can do [m/s², below zero] and the jerk it may reach
+/// it with [m/s³, below zero]: the friction brakes' `friction_max_n / mass` at
+/// `EMERGENCY_JERK_M_S3`, never milder than the service limits.
+pub fn friction_limits(v: &Vehicle) -> (f64, f64) {
+    let l = &v.config.limits;
+    (
+        l.accel_min_m_s2
+            .min(-v.config.brakes.friction_max_n / v.mass()),
+        l.jerk_min_m_s3.min(EMERGENCY_JERK_M_S3),
+    )
+}
+
 /// `v` with its braking limit at the friction brakes' and the emergency jerk.
 pub fn widen(v: &Vehicle) -> Vehicle {
     let mut w = v.clone();
-    let l = &mut w.config.limits;
-    l.accel_min_m_s2 = l
-        .accel_min_m_s2
-        .min(-v.config.brakes.friction_max_n / v.mass());
-    l.jerk_min_m_s3 = l.jerk_min_m_s3.min(EMERGENCY_JERK_M_S3);
+    (
+        w.config.limits.accel_min_m_s2,
+        w.config.limits.jerk_min_m_s3,
+    ) = friction_limits(v);
     w
 }
 

@@ -29,6 +29,13 @@
 //! always be followed by a braking plan that keeps d_min. The rows share the
 //! step's min-spacing slack, so a gap already too short (a cut-in) is recovered by
 //! braking rather than made infeasible. Off unless `lead_brake_m_s2` is set.
+//!
+//! Which stop: by default (b_e, j) are the service limits the plan is held to.
+//! With `brake_safe_stop = "friction"` they are the friction brakes' and the
+//! emergency jerk ([`crate::emergency::friction_limits`]): the rows then keep a
+//! hard stop possible, which only a strategy with `emergency_braking` makes, and
+//! ask for far less room (at 13 m/s, v² / 2b_e is 11.4 m instead of 28.2 m, and
+//! the ramp lasts 0.3 s instead of 1 s).
 
 use serde::{Deserialize, Serialize};
 
@@ -45,8 +52,10 @@ pub struct BrakingRow {
 pub struct BrakingInput<'a> {
     /// The lead's assumed hardest braking b_l [m/s², > 0].
     pub lead_brake_m_s2: f64,
-    /// The ego's service braking limit b_e [m/s², > 0].
-    pub ego_brake_m_s2: f64,
+    /// The braking b_e [m/s², > 0] and jerk [m/s³, < 0] of the ego's stop: its
+    /// service limits, or its friction brakes' ([`super::settings::BrakeSafeStop`]).
+    pub stop_brake_m_s2: f64,
+    pub stop_jerk_m_s3: f64,
     /// The ego's acceleration limits [m/s²] and jerk limits [m/s³] (min < 0 < max).
     pub accel_m_s2: (f64, f64),
     pub jerk_m_s3: (f64, f64),
@@ -73,7 +82,7 @@ fn ramp_cubic(a: f64, b: f64, j: f64) -> f64 {
 pub fn rows(b: &BrakingInput<'_>) -> Vec<BrakingRow> {
     let v_l = b.lead_speed_m_s.max(0.0);
     let lead_stop = b.lead_pos_m + v_l * v_l / (2.0 * b.lead_brake_m_s2);
-    let (be, j) = (b.ego_brake_m_s2, -b.jerk_m_s3.0);
+    let (be, j) = (b.stop_brake_m_s2, -b.stop_jerk_m_s3);
     let last = b.period_steps.min(b.v_lb.len().saturating_sub(1));
     (1..=last)
         .map(|k| {
@@ -110,7 +119,8 @@ mod tests {
     fn input<'a>(v_lb: &'a [f64], v_ub: &'a [f64]) -> BrakingInput<'a> {
         BrakingInput {
             lead_brake_m_s2: 3.0,
-            ego_brake_m_s2: 3.0,
+            stop_brake_m_s2: 3.0,
+            stop_jerk_m_s3: -3.0,
             accel_m_s2: (-3.0, 2.0),
             jerk_m_s3: (-3.0, 3.0),
             a_prev_m_s2: 0.0,
@@ -165,32 +175,56 @@ mod tests {
     fn a_plan_meeting_a_row_can_stop_behind_the_lead() {
         // Every (v, a) of the reachable box, at the largest d the row admits: the
         // simulated stop ends at least d_min behind the lead's stop. Boxes at
-        // speed, near standstill (the stop comes inside the ramp) and braking.
+        // speed, near standstill (the stop comes inside the ramp) and braking;
+        // the stop at the service limit and at the friction brakes' (7.4 m/s²
+        // reached at 25 m/s³), which the plan itself may not use.
         let lead_stop = 30.0 + 144.0 / 6.0;
-        for (v_lo, v_hi, a_prev) in [(6.0, 11.0, 2.0), (0.0, 2.0, 1.0), (15.0, 19.0, -2.0)] {
-            let (lb, ub) = (vec![v_lo; 6], vec![v_hi; 6]);
-            let b = BrakingInput {
-                a_prev_m_s2: a_prev,
-                ..input(&lb, &ub)
-            };
-            for row in rows(&b) {
-                let steps = row.k as f64 * 0.2;
-                let a_lo = (a_prev - 3.0 * steps).max(-3.0);
-                let a_hi = (a_prev + 3.0 * steps).min(2.0);
-                for i in 0..=20 {
-                    for m in 0..=20 {
-                        let v = v_lo + (v_hi - v_lo) * i as f64 / 20.0;
-                        let a = a_lo + (a_hi - a_lo) * m as f64 / 20.0;
-                        let d_max = row.hi - row.v_coef * v - row.a_coef * a;
-                        let end = d_max + simulated_stop(v, a, 3.0, 3.0);
-                        assert!(
-                            end <= lead_stop - 5.0 + 0.01,
-                            "k {} v {v} a {a}: {end}",
-                            row.k
-                        );
+        for (be, j) in [(3.0, 3.0), (7.4, 25.0)] {
+            for (v_lo, v_hi, a_prev) in [(6.0, 11.0, 2.0), (0.0, 2.0, 1.0), (15.0, 19.0, -2.0)] {
+                let (lb, ub) = (vec![v_lo; 6], vec![v_hi; 6]);
+                let b = BrakingInput {
+                    a_prev_m_s2: a_prev,
+                    stop_brake_m_s2: be,
+                    stop_jerk_m_s3: -j,
+                    ..input(&lb, &ub)
+                };
+                for row in rows(&b) {
+                    let steps = row.k as f64 * 0.2;
+                    let a_lo = (a_prev - 3.0 * steps).max(-3.0);
+                    let a_hi = (a_prev + 3.0 * steps).min(2.0);
+                    for i in 0..=20 {
+                        for m in 0..=20 {
+                            let v = v_lo + (v_hi - v_lo) * i as f64 / 20.0;
+                            let a = a_lo + (a_hi - a_lo) * m as f64 / 20.0;
+                            let d_max = row.hi - row.v_coef * v - row.a_coef * a;
+                            let end = d_max + simulated_stop(v, a, be, j);
+                            assert!(
+                                end <= lead_stop - 5.0 + 0.01,
+                                "b_e {be} k {} v {v} a {a}: {end}",
+                                row.k
+                            );
+                        }
                     }
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_friction_stop_admits_a_closer_plan_than_the_service_stop() {
+        let (lb, ub) = (vec![12.0; 6], vec![14.0; 6]);
+        let service = rows(&input(&lb, &ub));
+        let friction = rows(&BrakingInput {
+            stop_brake_m_s2: 7.4,
+            stop_jerk_m_s3: -25.0,
+            ..input(&lb, &ub)
+        });
+        for (s, f) in service.iter().zip(&friction) {
+            let (v, a) = (13.0, 0.0);
+            let d_s = s.hi - s.v_coef * v - s.a_coef * a;
+            let d_f = f.hi - f.v_coef * v - f.a_coef * a;
+            // 13 m/s: v²/2b 28.2 m at 3 m/s² and 11.4 m at 7.4, plus the ramps.
+            assert!(d_f > d_s + 15.0, "k {}: {d_f} vs {d_s}", s.k);
         }
     }
 

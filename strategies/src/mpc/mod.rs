@@ -29,7 +29,8 @@ pub mod testbed;
 pub use builder::{build, MpcProblem};
 pub use layout::{CycleData, Layout};
 pub use settings::{
-    BigMRule, CutoffForm, EtaPlacement, Formulation, GearForm, McCormickForm, MpcOn, MpcSettings,
+    BigMRule, BrakeSafeStop, CutoffForm, EtaPlacement, Formulation, GearForm, McCormickForm, MpcOn,
+    MpcSettings,
 };
 pub use shifting::{ShiftContext, ShiftMemory, ShiftSettings};
 pub use solve::{solve_cycle, CycleSolution};

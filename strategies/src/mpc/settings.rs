@@ -83,6 +83,24 @@ pub enum McCormickForm {
     Piecewise,
 }
 
+/// Which stop the braking-safe rows ([`super::braking`]) keep possible.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BrakeSafeStop {
+    /// At the service limits the plan itself is held to (default).
+    #[default]
+    Service,
+    /// At the friction brakes' limits ([`crate::emergency::friction_limits`]):
+    /// a stop only a strategy with `emergency_braking` will make, so pair them.
+    Friction,
+}
+
+impl BrakeSafeStop {
+    fn is_service(&self) -> bool {
+        *self == BrakeSafeStop::Service
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Formulation {
     pub gear: GearForm,
@@ -207,6 +225,9 @@ pub struct MpcSettings {
     /// ([`super::braking`]); None (default, the paper) = no such rows.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lead_brake_m_s2: Option<f64>,
+    /// The ego's stop those rows keep possible; ignored without `lead_brake_m_s2`.
+    #[serde(default, skip_serializing_if = "BrakeSafeStop::is_service")]
+    pub brake_safe_stop: BrakeSafeStop,
     pub formulation: Formulation,
     /// Branch-and-bound settings (its time limit is replaced per cycle by the
     /// harness's `PlanInput::time_limit_s`).
@@ -256,6 +277,7 @@ impl Default for MpcSettings {
             n_breakpoints: 33,
             slack_cap_m: None,
             lead_brake_m_s2: None,
+            brake_safe_stop: BrakeSafeStop::Service,
             formulation: Formulation::default(),
             bnb: BnbSettings::default(),
             clarabel: ClarabelOptions::default(),
@@ -353,6 +375,7 @@ setters!(overrides: horizon_s, dt_s, d_min_m, h_min_s;
     values: w0: f64, w1: f64, w2: f64, w_max: f64, w_min: f64,
     w_terminal_speed: f64, beta: f64, d_max_m: f64, d_max_headway_s: f64,
     n_breakpoints: usize, slack_cap_m: Option<f64>, lead_brake_m_s2: Option<f64>,
+    brake_safe_stop: BrakeSafeStop,
     formulation: Formulation,
     bnb: BnbSettings, clarabel: ClarabelOptions, relaxation_backend: QpBackendKind,
     qp: QpOptions, warm_start: bool, fixed_gear_starts: bool, fixed_gear_starts_when_warm: bool,

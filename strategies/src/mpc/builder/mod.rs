@@ -41,7 +41,7 @@ mod step;
 use super::braking;
 use super::layout::{CycleData, Layout};
 use super::reach::{reach, Limits, Reach};
-use super::settings::{GearForm, MpcOn};
+use super::settings::{BrakeSafeStop, GearForm, MpcOn};
 use crate::error::Error;
 use crate::milp::{Problem, VarKind};
 use ecoshift_models::strategy::PlanInput;
@@ -142,10 +142,15 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
         lsig.push(sg.max(0.0));
     }
     let d_z = lp[n] - 2.0 * spacing.h_min_s * ls[n];
+    let (stop_accel, stop_jerk) = match s.brake_safe_stop {
+        BrakeSafeStop::Service => (lim.a_min, lim.j_min),
+        BrakeSafeStop::Friction => crate::emergency::friction_limits(veh),
+    };
     let braking = match s.lead_brake_m_s2 {
         Some(b_l) => braking::rows(&braking::BrakingInput {
             lead_brake_m_s2: b_l,
-            ego_brake_m_s2: -lim.a_min,
+            stop_brake_m_s2: -stop_accel,
+            stop_jerk_m_s3: stop_jerk,
             accel_m_s2: (lim.a_min, lim.a_max),
             jerk_m_s3: (lim.j_min, lim.j_max),
             a_prev_m_s2: r.a_prev,
