@@ -21,6 +21,14 @@
 //! the members' lead positions plus a floor for the sensor error, so the MPCs'
 //! β·σ band keeps a σ. Everything is deterministic (no random draws).
 //!
+//! Queues are learnt from the lead's own stops: the lag between a line
+//! opening and the lead moving off, less its reaction time, per car standing
+//! between it and the line (by the jam spacing) is the start-up lag the next
+//! queue is released with (prior 1.5 s per car; SUMO's platoons leave about
+//! 0.4 s apart), and its last launch, acceleration against speed, bounds its
+//! next one while nobody ahead of it is observed: with the traffic ahead
+//! unseen, the IDM alone would take it to its own top speed (`launch`).
+//!
 //! A lead lost from sight (a sensor outage) is carried on from where it was last
 //! sensed for a few seconds (`OUTAGE_BRIDGE_S`), its σ widened; only then is the road
 //! ahead taken as empty.
@@ -29,6 +37,7 @@
 //! broadcast) at their front, with an assumed length [`CfRolloutConfig::length_m`].
 
 mod idm;
+mod launch;
 mod roll;
 mod tracks;
 
@@ -145,6 +154,13 @@ pub struct CfRollout {
     last_seen: Option<(f64, f64, f64)>,
     lead_accel: f64,
     tracks: Tracks,
+    /// The lead's last launch from a stop, which bounds its next one.
+    launches: launch::Launches,
+    /// While the lead stands at a red: when it opens and how many cars (by the
+    /// jam spacing) stand between the lead and the line.
+    waiting_at: Option<(f64, f64)>,
+    /// Start-up lags per queued car seen at the lead's move-offs [s].
+    startups: Vec<f64>,
     yellow: PwConfig,
 }
 
@@ -162,6 +178,9 @@ impl CfRollout {
             last_seen: None,
             lead_accel: 0.0,
             tracks: Tracks::default(),
+            launches: launch::Launches::default(),
+            waiting_at: None,
+            startups: Vec::new(),
             yellow: PwConfig::default(),
         }
     }
@@ -184,6 +203,45 @@ impl CfRollout {
         let len = self.cfg.length_m;
         let prior = len + self.cfg.prior.standstill_gap_m + 0.5;
         self.jams.estimate(0.5, prior, (len + 0.5, 12.0))
+    }
+
+    /// The start-up lag of a queue: each car moves off this long after the one
+    /// ahead of it. The median of the lags seen at the lead's own move-offs,
+    /// else the prior `STARTUP_PRIOR_S` (urban drivers: about 1.5 s).
+    pub(super) fn startup_s(&self) -> f64 {
+        if self.startups.is_empty() {
+            return roll::STARTUP_PRIOR_S;
+        }
+        let mut s = self.startups.clone();
+        s.sort_by(f64::total_cmp);
+        s[s.len() / 2]
+    }
+
+    /// While the lead stands before a red, remember when the line opens and how
+    /// many cars stand between; when it moves off, the lag from the opening,
+    /// less its own reaction time, per car ahead is one start-up sample.
+    fn learn_startup(&mut self, obs: &Observation, lead: VehicleObs, moved_off: Option<f64>) {
+        let t = obs.time_s;
+        if lead.speed_m_s < launch::STANDING_M_S {
+            let front = lead.pos_m + self.cfg.length_m;
+            let red = obs
+                .signals
+                .iter()
+                .filter_map(|s| SignalPlan::from_obs(s, t, &self.yellow).ok())
+                .filter(|p| p.closed_at(t) && p.pos_m > front - 1.0 && p.pos_m < front + 250.0)
+                .min_by(|a, b| a.pos_m.total_cmp(&b.pos_m));
+            if let Some(p) = red {
+                let ahead = ((p.pos_m - front) / self.jam_spacing_m()).floor();
+                self.waiting_at = p.closed.map(|(_, until)| (until, ahead));
+            }
+        }
+        let Some(t_off) = moved_off else { return };
+        if let Some((opens, ahead)) = self.waiting_at.take() {
+            let lag = t_off - opens - self.cfg.reaction_s;
+            if opens.is_finite() && ahead >= 1.0 && t_off > opens && t_off - opens < 60.0 {
+                self.startups.push((lag / ahead).clamp(0.2, 3.0));
+            }
+        }
     }
 
     /// Learn from one observation (only what it holds: the present).
@@ -210,8 +268,11 @@ impl CfRollout {
             }
             self.last_lead = Some((t, l.speed_m_s));
             self.last_seen = Some((t, l.pos_m, l.speed_m_s.max(0.0)));
+            let moved_off = self.launches.observe(Some((t, l.speed_m_s.max(0.0))));
+            self.learn_startup(obs, l, moved_off);
         } else {
             self.last_lead = None;
+            self.launches.observe(None);
         }
         let mut ahead: Vec<(f64, f64)> = obs
             .connected
@@ -365,6 +426,12 @@ impl Predictor for CfRollout {
         if queues[0].is_none() {
             queues[0] = self.traffic_queue(chain[0], &plans, jam_m, t0);
         }
+        // The lead's last launch stands in for the traffic ahead that nobody
+        // broadcasts; behind an observed car, the chain has it.
+        let launch = self
+            .launches
+            .bound(lead.speed_m_s)
+            .filter(|_| chain.len() == 1);
         let mut runs: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(MEMBERS.len());
         for m in MEMBERS {
             // The member's desired speed scales every driver's own.
@@ -375,7 +442,9 @@ impl Predictor for CfRollout {
                 decel_m_s2: est.decel_m_s2 * m[3],
                 standstill_gap_m: est.standstill_gap_m,
             };
-            runs.push(self.roll(&chain, &pasts, &plans, &queues, idm, jam_m, t0, n, dt_s));
+            runs.push(self.roll(
+                &chain, &pasts, &plans, &queues, idm, jam_m, launch, t0, n, dt_s,
+            ));
         }
         let (pos, speed) = runs[0].clone();
         let unseen_sigma_m = 0.5 * est.decel_m_s2 * unseen_s * unseen_s;

@@ -314,3 +314,100 @@ fn a_lead_lost_from_sight_for_a_moment_is_carried_on_not_replaced_by_an_empty_ro
     let empty = p.predict(&lost, 10.0, 0.2);
     assert!(empty.pos_m[0] >= 500.0, "{}", empty.pos_m[0]);
 }
+
+/// The lead stands 45 m (six cars) before a line red until 110 s, moves off
+/// 1 s + 6 x 0.4 s after it opens (a queue discharging fast), drives to the
+/// next line, 1 km on, and stands 45 m before it, red until 200 s. Observations
+/// every second, (time, rear, speed, the line ahead, when it opens).
+fn two_queues() -> Vec<Observation> {
+    let (mut x, mut v, mut out) = (950.0_f64, 0.0_f64, vec![]);
+    for k in 0..100 {
+        let t = 100.0 + k as f64;
+        let line = if x + 5.0 < 1000.0 {
+            (1000.0, 110.0)
+        } else {
+            (2000.0, 200.0)
+        };
+        let stop_at = line.0 - 50.0;
+        let braking = line.0 == 2000.0 && v * v / (2.0 * 2.0) >= stop_at - x - 0.5;
+        let (phase, ttc) = if t < line.1 {
+            (Phase::Red, line.1 - t)
+        } else {
+            (Phase::Green, 40.0)
+        };
+        out.push(Observation {
+            time_s: t,
+            ego: VehicleObs {
+                pos_m: x - 30.0,
+                speed_m_s: v,
+            },
+            preceding: Some(VehicleObs {
+                pos_m: x,
+                speed_m_s: v,
+            }),
+            connected: vec![],
+            signals: vec![SignalObs {
+                id: "s".into(),
+                pos_m: line.0,
+                phase,
+                time_to_change_s: Some(ttc),
+            }],
+        });
+        // One second of motion: off at 113.4 s, 2 m/s² to 20 m/s, braking at
+        // 2 m/s² to stand 45 m before the second line.
+        let a = if braking || (line.0 == 2000.0 && v == 0.0 && x > 1500.0) {
+            -2.0
+        } else if t + 1.0 > 113.4 && v < 20.0 {
+            2.0
+        } else {
+            0.0
+        };
+        let dt = if v == 0.0 && a > 0.0 {
+            t + 1.0 - 113.4_f64.max(t)
+        } else {
+            1.0
+        };
+        let v1 = (v + a * dt).clamp(0.0, 20.0);
+        x = (x + 0.5 * (v + v1) * dt).min(if line.0 == 2000.0 {
+            stop_at
+        } else {
+            f64::INFINITY
+        });
+        v = if x >= stop_at && line.0 == 2000.0 {
+            0.0
+        } else {
+            v1
+        };
+    }
+    out
+}
+
+#[test]
+fn a_queue_is_taken_to_discharge_as_fast_as_the_last_one_the_lead_stood_in() {
+    let obs = two_queues();
+    let at = |t: f64| obs.iter().find(|o| o.time_s == t).expect("an observation");
+    let stand = at(199.0).preceding.unwrap();
+    assert_eq!(stand.speed_m_s, 0.0, "the lead stands at the second red");
+    assert!((1949.0..1951.0).contains(&stand.pos_m), "{}", stand.pos_m);
+    // Having seen the first queue leave 0.4 s per car, the lead is expected
+    // to move off about 3.4 s after the green and be on its way by +10 s.
+    let mut seen = CfRollout::default();
+    let mut pred = None;
+    for o in obs.iter().filter(|o| o.time_s <= 199.0) {
+        pred = Some(seen.predict(o, 10.0, 0.2));
+    }
+    let moved = pred.unwrap().pos_m[50] - stand.pos_m;
+    // A predictor that saw only the second wait keeps the urban prior (1.5 s
+    // per car: six cars and its reaction take it past +10 s).
+    let mut fresh = CfRollout::default();
+    let mut pred = None;
+    for o in obs
+        .iter()
+        .filter(|o| o.time_s >= 190.0 && o.time_s <= 199.0)
+    {
+        pred = Some(fresh.predict(o, 10.0, 0.2));
+    }
+    let moved_fresh = pred.unwrap().pos_m[50] - stand.pos_m;
+    assert!(moved > 15.0, "moved {moved:.1} m by +10 s");
+    assert!(moved_fresh < 2.0, "the prior moved {moved_fresh:.1} m");
+}

@@ -2,6 +2,7 @@
 //! horizon (IDM on each vehicle's own road, Newell's bound behind the vehicle
 //! ahead), and the queue that each vehicle's own braking gives away.
 
+use super::launch::{LaunchBound, STANDING_M_S};
 use super::tracks::{rear_at, Fix};
 use super::{CfRollout, Idm};
 use crate::spat::SignalPlan;
@@ -25,8 +26,9 @@ pub(super) struct Queue {
     release_s: f64,
 }
 
-/// A queue's cars move off this far apart once its line opens [s].
-const STARTUP_S: f64 = 1.5;
+/// A queue's cars move off this far apart once its line opens [s], until
+/// the lead's own move-offs have shown otherwise ([`CfRollout::startup_s`]).
+pub(super) const STARTUP_PRIOR_S: f64 = 1.5;
 
 /// When a line closed until `until` opens, seen from `t0`: a red with no known
 /// end is taken to stay beyond any horizon.
@@ -43,7 +45,7 @@ impl CfRollout {
     /// stopped, or braking to stop, well before a stop line stands behind
     /// cars, seen or not (every car of the chain gets its own: between two
     /// observed ones there may be cars nobody broadcasts). They leave one after
-    /// the other once the line opens, `STARTUP_S` apart, a jam spacing `jam_m`
+    /// the other once the line opens, a start-up lag apart, a jam spacing `jam_m`
     /// each. A vehicle already moving off at a green has none left ahead of it
     /// to wait for.
     pub(super) fn unseen_queue(
@@ -81,14 +83,14 @@ impl CfRollout {
             // opened, whether this car stands or still rolls up to the tail.
             // (A green's plan holds only the *next* red, whose end is no
             // release time: a car braking into the tail was held all horizon.)
-            t0 + STARTUP_S
+            t0 + self.startup_s()
         } else {
             let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
             let until = at_line()
                 .filter_map(|p| p.closed.map(|(_, until)| until))
                 .fold(t0, f64::max);
             let opens = opening_time(until, t0);
-            opens + ahead * STARTUP_S
+            opens + ahead * self.startup_s()
         };
         Some(Queue {
             tail_m: stop_at + self.cfg.prior.standstill_gap_m,
@@ -102,7 +104,7 @@ impl CfRollout {
     /// at its speed (the learnt headway is no measure of density: it is drawn
     /// from connected pairs with unseen cars between them), and those that
     /// reach the nearest closed line before it opens stand there, a jam
-    /// spacing `jam_m` apart, leaving `STARTUP_S` apart once it opens.
+    /// spacing `jam_m` apart, leaving a start-up lag apart once it opens.
     pub(super) fn traffic_queue(
         &self,
         car: Car,
@@ -123,7 +125,7 @@ impl CfRollout {
         let n = (arriving / spacing_m).floor();
         (n >= 1.0).then_some(Queue {
             tail_m: line - (n - 1.0) * jam_m - len,
-            release_s: opens + n * STARTUP_S,
+            release_s: opens + n * self.startup_s(),
         })
     }
 
@@ -145,6 +147,7 @@ impl CfRollout {
         queues: &[Option<Queue>],
         idm: Idm,
         jam_m: f64,
+        launch: Option<LaunchBound<'_>>,
         t0: f64,
         n: usize,
         dt: f64,
@@ -173,6 +176,8 @@ impl CfRollout {
         // A stopped driver moves off a reaction time after what held it moved or
         // cleared (start-up wave of a queue): since when each one's way is clear.
         let mut clear_since: Vec<Option<f64>> = vec![None; cars.len()];
+        // When the lead moved off (rollout time), for its launch bound.
+        let mut moved_off = launch.and_then(|b| b.moved_off_s);
         let (mut pos, mut speed) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for k in 0..n {
             pos.push(cars[last].rear);
@@ -213,6 +218,12 @@ impl CfRollout {
                 } else {
                     driver.accel(me.v, ahead)
                 };
+                if let Some(b) = launch.filter(|_| i == last) {
+                    if moved_off.is_none() && me.v >= STANDING_M_S {
+                        moved_off = Some(t);
+                    }
+                    a = a.min(b.max_accel(me.v, moved_off.map_or(0.0, |m| t - m)));
+                }
                 // The measured acceleration carries over the first second.
                 let w = (-(k as f64 * dt)).exp();
                 a = w * me.accel + (1.0 - w) * a;
