@@ -40,11 +40,12 @@ const MIQP: [RGBColor; 6] = [
     RGBColor(150, 80, 60),
     RGBColor(110, 40, 100),
 ];
-const ENUM: [RGBColor; 4] = [
+const ENUM: [RGBColor; 5] = [
     RGBColor(148, 103, 189),
     RGBColor(75, 30, 120),
     RGBColor(200, 170, 230),
     RGBColor(180, 60, 230),
+    RGBColor(60, 0, 200),
 ];
 const DP: [RGBColor; 3] = [
     RGBColor(0, 0, 0),
@@ -125,6 +126,10 @@ fn known_shade(kind: StrategyKind, preset: &str) -> Option<usize> {
         (K::DpMpc, "eb") => 3,
         (K::Enum, "brake-safe-eb") => 1,
         (_, "brake-safe-eb") => 4,
+        // Rows for a friction-brake stop, with emergency braking (lead-guard.toml).
+        (K::Nmpc, "friction-eb") => 5,
+        (K::Enum, "friction-eb") => 4,
+        (K::RelaxedNmpc | K::Miqp, "friction-eb") => 1,
         (K::External, "casadi-nmpc") => 1,
         (K::External, "hello-time-gap") => 2,
         _ => return None,
