@@ -128,7 +128,11 @@ impl Samples {
             .map_or(prior, |x| x.clamp(range.0, range.1))
     }
     fn quantile(&self, q: f64) -> Option<f64> {
-        if self.0.len() < 5 {
+        self.quantile_of_at_least(q, 5)
+    }
+    /// The `q` quantile once `min_n` samples are in.
+    fn quantile_of_at_least(&self, q: f64, min_n: usize) -> Option<f64> {
+        if self.0.len() < min_n.max(1) {
             return None;
         }
         let mut s = self.0.clone();
@@ -160,7 +164,7 @@ pub struct CfRollout {
     /// jam spacing) stand between the lead and the line.
     waiting_at: Option<(f64, f64)>,
     /// Start-up lags per queued car seen at the lead's move-offs [s].
-    startups: Vec<f64>,
+    startups: Samples,
     yellow: PwConfig,
 }
 
@@ -180,7 +184,7 @@ impl CfRollout {
             tracks: Tracks::default(),
             launches: launch::Launches::default(),
             waiting_at: None,
-            startups: Vec::new(),
+            startups: Samples::default(),
             yellow: PwConfig::default(),
         }
     }
@@ -209,25 +213,25 @@ impl CfRollout {
     /// ahead of it. The median of the lags seen at the lead's own move-offs,
     /// else the prior `STARTUP_PRIOR_S` (urban drivers: about 1.5 s).
     pub(super) fn startup_s(&self) -> f64 {
-        if self.startups.is_empty() {
-            return roll::STARTUP_PRIOR_S;
-        }
-        let mut s = self.startups.clone();
-        s.sort_by(f64::total_cmp);
-        s[s.len() / 2]
+        self.startups
+            .quantile_of_at_least(0.5, 1)
+            .unwrap_or(roll::STARTUP_PRIOR_S)
     }
 
     /// While the lead stands before a red, remember when the line opens and how
     /// many cars stand between; when it moves off, the lag from the opening,
     /// less its own reaction time, per car ahead is one start-up sample.
-    fn learn_startup(&mut self, obs: &Observation, lead: VehicleObs, moved_off: Option<f64>) {
-        let t = obs.time_s;
+    fn learn_startup(
+        &mut self,
+        t: f64,
+        plans: &[SignalPlan],
+        lead: VehicleObs,
+        moved_off: Option<f64>,
+    ) {
         if lead.speed_m_s < launch::STANDING_M_S {
             let front = lead.pos_m + self.cfg.length_m;
-            let red = obs
-                .signals
+            let red = plans
                 .iter()
-                .filter_map(|s| SignalPlan::from_obs(s, t, &self.yellow).ok())
                 .filter(|p| p.closed_at(t) && p.pos_m > front - 1.0 && p.pos_m < front + 250.0)
                 .min_by(|a, b| a.pos_m.total_cmp(&b.pos_m));
             if let Some(p) = red {
@@ -239,13 +243,15 @@ impl CfRollout {
         if let Some((opens, ahead)) = self.waiting_at.take() {
             let lag = t_off - opens - self.cfg.reaction_s;
             if opens.is_finite() && ahead >= 1.0 && t_off > opens && t_off - opens < 60.0 {
-                self.startups.push((lag / ahead).clamp(0.2, 3.0));
+                self.startups
+                    .push((lag / ahead).clamp(0.2, 3.0), self.cfg.window);
             }
         }
     }
 
-    /// Learn from one observation (only what it holds: the present).
-    fn absorb(&mut self, obs: &Observation) {
+    /// Learn from one observation (only what it holds: the present; `plans`
+    /// are its signals').
+    fn absorb(&mut self, obs: &Observation, plans: &[SignalPlan]) {
         let w = self.cfg.window;
         let t = obs.time_s;
         if let Some(l) = obs
@@ -269,7 +275,7 @@ impl CfRollout {
             self.last_lead = Some((t, l.speed_m_s));
             self.last_seen = Some((t, l.pos_m, l.speed_m_s.max(0.0)));
             let moved_off = self.launches.observe(Some((t, l.speed_m_s.max(0.0))));
-            self.learn_startup(obs, l, moved_off);
+            self.learn_startup(t, plans, l, moved_off);
         } else {
             self.last_lead = None;
             self.launches.observe(None);
@@ -324,9 +330,14 @@ impl Default for CfRollout {
 
 impl Predictor for CfRollout {
     fn predict(&mut self, obs: &Observation, horizon_s: f64, dt_s: f64) -> LeadPrediction {
-        self.absorb(obs);
-        let n = (horizon_s / dt_s).round() as usize + 1;
         let t0 = obs.time_s;
+        let plans: Vec<SignalPlan> = obs
+            .signals
+            .iter()
+            .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
+            .collect();
+        self.absorb(obs, &plans);
+        let n = (horizon_s / dt_s).round() as usize + 1;
         let len = self.cfg.length_m;
         // A lead lost from sight for a moment (a sensor outage) is still there:
         // it is carried on at its last sensed speed, its σ widened by how far a
@@ -413,11 +424,6 @@ impl Predictor for CfRollout {
         chain.reverse(); // front-most first
         chain.push((lead_car, &[]));
         let (chain, pasts): (Vec<Car>, Vec<&[Fix]>) = chain.into_iter().unzip();
-        let plans: Vec<SignalPlan> = obs
-            .signals
-            .iter()
-            .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
-            .collect();
         let jam_m = self.jam_spacing_m();
         let mut queues: Vec<Option<roll::Queue>> = chain
             .iter()

@@ -26,10 +26,18 @@ const MIN_TOP_M_S: f64 = 8.0;
 #[derive(Debug, Clone, Default)]
 pub(super) struct Launches {
     last: Option<Vec<(f64, f64)>>,
-    /// The launch being recorded: move-off time and samples since.
-    current: Option<(f64, Vec<(f64, f64)>)>,
+    /// The launch being recorded.
+    current: Option<Recording>,
     /// Last sample (time, speed) of the lead while standing or before.
     prev: Option<(f64, f64)>,
+}
+
+/// A launch being recorded: its move-off time, the samples since, and for how
+/// many samples in a row it has hardly accelerated.
+#[derive(Debug, Clone)]
+struct Recording {
+    t_off: f64,
+    pts: Vec<(f64, f64)>,
     settled_for: usize,
 }
 
@@ -55,27 +63,30 @@ impl Launches {
             (None, Some((tp, vp))) if vp < STANDING_M_S && v >= STANDING_M_S => {
                 // Moved off between the two samples: where the speed crossed.
                 let t_off = tp + (t - tp) * (STANDING_M_S - vp) / (v - vp).max(1e-9);
-                self.current = Some((t_off, vec![(0.0, STANDING_M_S), (t - t_off, v)]));
-                self.settled_for = 0;
+                self.current = Some(Recording {
+                    t_off,
+                    pts: vec![(0.0, STANDING_M_S), (t - t_off, v)],
+                    settled_for: 0,
+                });
                 moved_off = Some(t_off);
             }
-            (Some((t_off, pts)), _) => {
-                let (tl, vl) = *pts.last().expect("a recording has samples");
-                let a = (v - vl) / (t - *t_off - tl).max(1e-9);
-                self.settled_for = if a < SETTLED_M_S2 {
-                    self.settled_for + 1
+            (Some(r), _) => {
+                let (tl, vl) = *r.pts.last().expect("a recording has samples");
+                let since = t - r.t_off;
+                let a = (v - vl) / (since - tl).max(1e-9);
+                r.settled_for = if a < SETTLED_M_S2 {
+                    r.settled_for + 1
                 } else {
                     0
                 };
-                let ended = a < END_BRAKING_M_S2 || t - *t_off > RECORD_S || self.settled_for >= 3;
-                if !ended {
-                    pts.push((t - *t_off, v));
-                } else {
-                    let pts = std::mem::take(pts);
+                if a < END_BRAKING_M_S2 || since > RECORD_S || r.settled_for >= 3 {
+                    let pts = std::mem::take(&mut r.pts);
                     if pts.iter().any(|p| p.1 >= MIN_TOP_M_S) {
                         self.last = Some(pts);
                     }
                     self.current = None;
+                } else {
+                    r.pts.push((since, v));
                 }
             }
             _ => {}
@@ -89,7 +100,7 @@ impl Launches {
     pub(super) fn bound(&self, lead_speed_m_s: f64) -> Option<LaunchBound<'_>> {
         let profile = self.last.as_deref()?;
         let moved_off_s = match &self.current {
-            Some((t_off, _)) => Some(*t_off),
+            Some(r) => Some(r.t_off),
             None if lead_speed_m_s < STANDING_M_S => None,
             None => return None,
         };
