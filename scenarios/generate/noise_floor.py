@@ -53,24 +53,27 @@ def read_manifest_ids(run_dir):
     return m["lead"], m["ego"]
 
 
+def tracks(fcd, ids):
+    """{id: [(time, x)]} of the vehicles `ids` in an FCD file (a path or an open file)."""
+    out = {i: [] for i in ids}
+    for _, el in ET.iterparse(fcd, events=("end",)):
+        if el.tag != "timestep":
+            continue
+        t = float(el.get("time"))
+        for v in el.iter("vehicle"):
+            if v.get("id") in out:
+                out[v.get("id")].append((t, float(v.get("x"))))
+        el.clear()
+    return out
+
+
 def trace_bounds(run_dir, lead, ego):
     """(ego's first time, lead's last time) in the committed FCD."""
-    first_ego, last_lead = None, None
     with gzip.open(os.path.join(run_dir, "fcd.xml.gz")) as f:
-        for _, el in ET.iterparse(f, events=("end",)):
-            if el.tag != "timestep":
-                continue
-            t = float(el.get("time"))
-            for v in el.iter("vehicle"):
-                vid = v.get("id")
-                if vid == ego and first_ego is None:
-                    first_ego = t
-                if vid == lead:
-                    last_lead = t
-            el.clear()
-    if first_ego is None or last_lead is None:
+        tr = tracks(f, (lead, ego))
+    if not tr[ego] or not tr[lead]:
         raise RuntimeError(f"{run_dir}: fcd.xml.gz lacks {ego} or {lead}")
-    return first_ego, last_lead
+    return tr[ego][0][0], tr[lead][-1][0]
 
 
 def prediction_times(t_start, t_end):
@@ -82,19 +85,6 @@ def prediction_times(t_start, t_end):
             return out
         out.append(round(t, 1))
         k += 1
-
-
-def lead_positions(fcd, lead):
-    """{step: x} of `lead` in a raw SUMO FCD file."""
-    out = {}
-    for _, el in ET.iterparse(fcd, events=("end",)):
-        if el.tag != "timestep":
-            continue
-        for v in el.iter("vehicle"):
-            if v.get("id") == lead:
-                out[steps_to(float(el.get("time")))] = float(v.get("x"))
-        el.clear()
-    return out
 
 
 def steps_to(t):
@@ -131,9 +121,9 @@ def floor_of_run(run_dir, replicates):
         missing = [t for t in times if t not in states]
         if missing:
             raise RuntimeError(f"{run_dir}: sumo saved no state at t = {missing[:3]}")
-        committed = lead_positions(os.path.join(work, "fcd.xml"), lead)
+        committed = {steps_to(t): x for t, x in tracks(os.path.join(work, "fcd.xml"), (lead,))[lead]}
         ls.start([sumo_run.sumo_bin("sumo"), "-c", os.path.join(work, "run.sumocfg"),
-                  "--fcd-output", os.path.join(work, "fcd.replay.xml"),
+                  "--fcd-output", os.devnull,  # run.sumocfg asks for one; nothing reads it
                   "--no-step-log", "true", "--no-warnings", "true"])
         var = {h: [] for h in HORIZONS}
         bias = {h: [] for h in HORIZONS}
