@@ -142,26 +142,28 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
         lsig.push(sg.max(0.0));
     }
     let d_z = lp[n] - 2.0 * spacing.h_min_s * ls[n];
-    let (stop_accel, stop_jerk) = match s.brake_safe_stop {
-        BrakeSafeStop::Service => (lim.a_min, lim.j_min),
-        BrakeSafeStop::Friction => crate::emergency::friction_limits(veh),
-    };
     let braking = match s.lead_brake_m_s2 {
-        Some(b_l) => braking::rows(&braking::BrakingInput {
-            lead_brake_m_s2: b_l,
-            stop_brake_m_s2: -stop_accel,
-            stop_jerk_m_s3: stop_jerk,
-            accel_m_s2: (lim.a_min, lim.a_max),
-            jerk_m_s3: (lim.j_min, lim.j_max),
-            a_prev_m_s2: r.a_prev,
-            dt_s: dt,
-            d_min_m: spacing.d_min_m,
-            period_steps: (g.period_s() / dt).round() as usize,
-            lead_pos_m: lp[0],
-            lead_speed_m_s: ls[0],
-            v_lb: &r.v_lb,
-            v_ub: &r.v_ub,
-        }),
+        Some(b_l) => {
+            let (stop_accel, stop_jerk) = match s.brake_safe_stop {
+                BrakeSafeStop::Service => (lim.a_min, lim.j_min),
+                BrakeSafeStop::Friction => crate::emergency::friction_limits(veh),
+            };
+            braking::rows(&braking::BrakingInput {
+                lead_brake_m_s2: b_l,
+                stop_brake_m_s2: -stop_accel,
+                stop_jerk_m_s3: stop_jerk,
+                accel_m_s2: (lim.a_min, lim.a_max),
+                jerk_m_s3: (lim.j_min, lim.j_max),
+                a_prev_m_s2: r.a_prev,
+                dt_s: dt,
+                d_min_m: spacing.d_min_m,
+                period_steps: (g.period_s() / dt).round() as usize,
+                lead_pos_m: lp[0],
+                lead_speed_m_s: ls[0],
+                v_lb: &r.v_lb,
+                v_ub: &r.v_ub,
+            })
+        }
         None => vec![],
     };
 
