@@ -4,7 +4,8 @@
 //! SPaT says are closed (so queues form at a red). Each drives the intelligent
 //! driver model on its own road; a vehicle behind another observed one also
 //! keeps to Newell's simplified car following (Newell 2002): it is never further
-//! than the vehicle ahead was τ earlier, a jam spacing δ back. Chaining IDM
+//! than the vehicle ahead was τ earlier, a jam spacing δ back (τ the drivers'
+//! headway; for one standing in a queue, the queue's start-up lag). Chaining IDM
 //! followers compounds the model's lag at every link (a queue's discharge came
 //! out 30–50 m slow at 10 s with all vehicles connected); Newell's shift reads the
 //! car ahead's own observed track for the first τ seconds instead. Any observed
@@ -13,7 +14,8 @@
 //!
 //! The IDM parameters are the *drivers'*, which no car is told: they are estimated
 //! online from what has been observed so far (desired speed from the fastest
-//! speeds seen, the lead's own for the lead; acceleration and braking from the
+//! speeds seen, the lead's own for the lead, or the speed it has held
+//! steadily for a while; acceleration and braking from the
 //! lead's observed speed changes; jam spacing from standing neighbours;
 //! time headway from observed pairs of connected vehicles following each other),
 //! starting from stated urban priors. Uncertainty comes from a fixed ensemble of
@@ -24,10 +26,13 @@
 //! Queues are learnt from the lead's own stops: the lag between a line
 //! opening and the lead moving off, less its reaction time, per car standing
 //! between it and the line (by the jam spacing) is the start-up lag the next
-//! queue is released with (prior 1.5 s per car; SUMO's platoons leave about
-//! 0.4 s apart), and its last launch, acceleration against speed, bounds its
-//! next one while nobody ahead of it is observed: with the traffic ahead
-//! unseen, the IDM alone would take it to its own top speed (`launch`).
+//! queue is released with (prior: a jam spacing over the congested wave
+//! speed of `config/pw.toml`, 0.75 s per car; SUMO's platoons leave about
+//! 0.4 s apart). The lines' openings are remembered, so a queue seen only
+//! after its green leaves as it would have from the red. The lead's last
+//! launch, acceleration against speed, bounds its next one while nobody ahead
+//! of it is observed: with the traffic ahead unseen, the IDM alone would take
+//! it to its own top speed (`launch`).
 //!
 //! A lead lost from sight (a sensor outage) is carried on from where it was last
 //! sensed for a few seconds (`OUTAGE_BRIDGE_S`), its σ widened; only then is the road
@@ -46,6 +51,7 @@ use crate::spat::SignalPlan;
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor, VehicleObs};
 pub use idm::Idm;
 use roll::Car;
+use std::collections::BTreeMap;
 use tracks::{accel_between, Fix, Tracks};
 
 /// Settings of `cf-rollout`; the priors are what a new car would assume of
@@ -93,6 +99,11 @@ impl Default for CfRolloutConfig {
 /// A lead unseen for up to this long [s] is carried on from where it was last
 /// sensed; after that the road ahead counts as empty.
 const OUTAGE_BRIDGE_S: f64 = 3.0;
+
+/// A lead whose speed changed by less than this [m/s²] ...
+const STEADY_M_S2: f64 = 0.15;
+/// ... over this many observations in a row cruises at the speed it wants.
+const STEADY_FOR: usize = 5;
 
 /// Ensemble multipliers on (desired speed, headway, accel, decel): the nominal
 /// member first, then one-at-a-time and paired perturbations.
@@ -157,6 +168,8 @@ pub struct CfRollout {
     /// The lead as last sensed (time, rear, speed), to bridge a sensor outage.
     last_seen: Option<(f64, f64, f64)>,
     lead_accel: f64,
+    /// For how many observations in a row the lead has cruised steadily.
+    lead_steady_for: usize,
     tracks: Tracks,
     /// The lead's last launch from a stop, which bounds its next one.
     launches: launch::Launches,
@@ -165,7 +178,12 @@ pub struct CfRollout {
     waiting_at: Option<(f64, f64)>,
     /// Start-up lags per queued car seen at the lead's move-offs [s].
     startups: Samples,
-    yellow: PwConfig,
+    /// Per signal: the end of its last red as broadcast while it was red
+    /// (once it is green, when it opened; a green's own message holds only
+    /// the next red).
+    red_until: BTreeMap<String, f64>,
+    /// The traffic model's settings: its yellow rule and congested wave speed.
+    traffic: PwConfig,
 }
 
 impl CfRollout {
@@ -181,11 +199,13 @@ impl CfRollout {
             last_lead: None,
             last_seen: None,
             lead_accel: 0.0,
+            lead_steady_for: 0,
             tracks: Tracks::default(),
             launches: launch::Launches::default(),
             waiting_at: None,
             startups: Samples::default(),
-            yellow: PwConfig::default(),
+            red_until: BTreeMap::new(),
+            traffic: PwConfig::default(),
         }
     }
 
@@ -211,11 +231,13 @@ impl CfRollout {
 
     /// The start-up lag of a queue: each car moves off this long after the one
     /// ahead of it. The median of the lags seen at the lead's own move-offs,
-    /// else the prior `STARTUP_PRIOR_S` (urban drivers: about 1.5 s).
+    /// else a jam spacing over the congested wave speed of the traffic model
+    /// (`c_m_s` of `config/pw.toml`: the start-up wave travels back through
+    /// the queue at it).
     pub(super) fn startup_s(&self) -> f64 {
         self.startups
             .quantile_of_at_least(0.5, 1)
-            .unwrap_or(roll::STARTUP_PRIOR_S)
+            .unwrap_or_else(|| self.jam_spacing_m() / self.traffic.c_m_s)
     }
 
     /// While the lead stands before a red, remember when the line opens and how
@@ -249,11 +271,23 @@ impl CfRollout {
         }
     }
 
+    /// When the line of `plan`, open at `t`, opened: the end of the red seen
+    /// last, if that red was seen and ended less than a minute ago.
+    pub(super) fn opened_at(&self, plan: &SignalPlan, t: f64) -> Option<f64> {
+        let until = *self.red_until.get(&plan.id)?;
+        (until <= t + 1e-9 && t - until < 60.0 && !plan.closed_at(t)).then_some(until)
+    }
+
     /// Learn from one observation (only what it holds: the present; `plans`
     /// are its signals').
     fn absorb(&mut self, obs: &Observation, plans: &[SignalPlan]) {
         let w = self.cfg.window;
         let t = obs.time_s;
+        for p in plans {
+            if let Some((_, until)) = p.closed.filter(|c| p.closed_at(t) && c.1.is_finite()) {
+                self.red_until.insert(p.id.clone(), until);
+            }
+        }
         if let Some(l) = obs
             .preceding
             .filter(|l| l.pos_m.is_finite() && l.speed_m_s.is_finite())
@@ -261,11 +295,15 @@ impl CfRollout {
             self.speeds.push(l.speed_m_s, w);
             self.lead_speeds.push(l.speed_m_s, w);
             self.lead_accel = 0.0;
+            let steady_for = std::mem::take(&mut self.lead_steady_for);
             if let Some((then, a)) = self
                 .last_lead
                 .and_then(|then| Some((then, accel_between(then, (t, l.speed_m_s))?)))
             {
                 self.lead_accel = a.clamp(-9.0, 5.0);
+                if a.abs() < STEADY_M_S2 && l.speed_m_s > 8.0 {
+                    self.lead_steady_for = steady_for + 1;
+                }
                 if a > 0.2 && then.1 < 0.5 * self.estimate().desired_speed_m_s {
                     self.accels.push(a, w);
                 } else if a < -0.5 {
@@ -334,7 +372,7 @@ impl Predictor for CfRollout {
         let plans: Vec<SignalPlan> = obs
             .signals
             .iter()
-            .filter_map(|s| SignalPlan::from_obs(s, t0, &self.yellow).ok())
+            .filter_map(|s| SignalPlan::from_obs(s, t0, &self.traffic).ok())
             .collect();
         self.absorb(obs, &plans);
         let n = (horizon_s / dt_s).round() as usize + 1;
@@ -379,12 +417,19 @@ impl Predictor for CfRollout {
         // The chain ahead of the lead: connected vehicles whose rear is ahead of the
         // lead's front (the lead itself, if connected, is thereby skipped).
         // Nobody is assumed to want to drive slower than it does now; the lead
-        // as its own record says, the others as the drivers seen say.
+        // as its own record says, the others as the drivers seen say. A lead
+        // that has cruised steadily for a while wants the speed it holds: on
+        // another stretch of road, or behind traffic nobody sees, it may want
+        // less than the fastest it has driven (th55-like: 18.9 m/s held, 21.2
+        // predicted at +10 s with the record's).
         let est = self.estimate();
-        let lead_desired = self
-            .lead_speeds
-            .estimate(0.95, self.cfg.prior.desired_speed_m_s, (8.0, 40.0))
-            .max(lead.speed_m_s);
+        let lead_desired = if self.lead_steady_for >= STEADY_FOR {
+            lead.speed_m_s
+        } else {
+            self.lead_speeds
+                .estimate(0.95, self.cfg.prior.desired_speed_m_s, (8.0, 40.0))
+                .max(lead.speed_m_s)
+        };
         let mut ahead: Vec<(Car, &[Fix])> = obs
             .connected
             .iter()

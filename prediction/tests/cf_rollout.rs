@@ -180,7 +180,7 @@ fn a_standing_lead_moves_off_a_wave_lag_after_the_vehicle_ahead_did() {
     p.predict(&green(98.0, (0.0, 0.0), (12.5, 0.0)), 10.0, 0.2);
     p.predict(&green(99.0, (0.0, 0.0), (12.5, 0.0)), 10.0, 0.2);
     let pred = p.predict(&green(100.0, (0.0, 0.0), (13.5, 2.0)), 10.0, 0.2);
-    // It waits for the wave (τ = the drivers' headway, 1.2 s a priori) ...
+    // It waits for the wave (τ = the queue's start-up lag, 0.75 s a priori) ...
     assert!(pred.pos_m[2] < 0.2, "{:?}", &pred.pos_m[..6]);
     // ... then follows: 10 s on it is moving and has covered ground.
     assert!(
@@ -397,8 +397,9 @@ fn a_queue_is_taken_to_discharge_as_fast_as_the_last_one_the_lead_stood_in() {
         pred = Some(seen.predict(o, 10.0, 0.2));
     }
     let moved = pred.unwrap().pos_m[50] - stand.pos_m;
-    // A predictor that saw only the second wait keeps the urban prior (1.5 s
-    // per car: six cars and its reaction take it past +10 s).
+    // A predictor that saw only the second wait keeps the prior (a jam
+    // spacing over the wave speed, 0.75 s per car: six cars and its reaction
+    // take it to +6.5 s).
     let mut fresh = CfRollout::default();
     let mut pred = None;
     for o in obs
@@ -409,5 +410,61 @@ fn a_queue_is_taken_to_discharge_as_fast_as_the_last_one_the_lead_stood_in() {
     }
     let moved_fresh = pred.unwrap().pos_m[50] - stand.pos_m;
     assert!(moved > 15.0, "moved {moved:.1} m by +10 s");
-    assert!(moved_fresh < 2.0, "the prior moved {moved_fresh:.1} m");
+    assert!(
+        moved - moved_fresh > 10.0,
+        "the prior moved {moved_fresh:.1} m, the learnt lag {moved:.1} m"
+    );
+}
+
+#[test]
+fn a_queue_is_expected_to_leave_when_it_would_have_whether_seen_before_or_after_the_green() {
+    // The lead stands six cars back from a line red until 110 s. Asked at
+    // 109 s (red) and at 111 s (green, the lead not moved yet), the predictor
+    // expects the same move-off: the start-up wave left the line at 110 s.
+    // (Counted from each green cycle's "now", the move-off would slip a
+    // second further with every prediction.)
+    let obs = two_queues();
+    let mut p = CfRollout::default();
+    let mut preds = std::collections::BTreeMap::new();
+    for o in obs.iter().filter(|o| o.time_s <= 112.0) {
+        preds.insert(o.time_s as i64, p.predict(o, 10.0, 0.2));
+    }
+    let move_off = |t: i64| {
+        let pr = &preds[&t];
+        let k = pr.speed_m_s.iter().position(|&v| v > 0.3).expect("moves off");
+        pr.t0_s + k as f64 * pr.dt_s
+    };
+    let (before, after) = (move_off(109), move_off(111));
+    assert!(obs[11].preceding.unwrap().speed_m_s == 0.0, "still standing at 111 s");
+    assert!(
+        (before - after).abs() < 0.3,
+        "move-off expected at {before:.1} s (red), {after:.1} s (green)"
+    );
+}
+
+#[test]
+fn a_lead_holding_a_lower_speed_than_it_drove_before_keeps_to_it() {
+    // 24 m/s for 20 s, then down to 18 m/s, held for 8 s (a slower stretch of
+    // road, or traffic nobody sees): it is not expected back at 24.
+    let mut p = CfRollout::default();
+    let (mut x, mut pred) = (0.0, None);
+    for k in 0..34 {
+        let t = 100.0 + k as f64;
+        let v = match k {
+            0..20 => 24.0,
+            20..26 => 24.0 - (k - 19) as f64,
+            _ => 18.0,
+        };
+        let mut o = approaching_red(60.0, v);
+        o.signals.clear();
+        o.time_s = t;
+        o.preceding = Some(VehicleObs {
+            pos_m: x,
+            speed_m_s: v,
+        });
+        pred = Some(p.predict(&o, 10.0, 0.2));
+        x += v;
+    }
+    let v_end = *pred.unwrap().speed_m_s.last().unwrap();
+    assert!((v_end - 18.0).abs() < 0.3, "{v_end}");
 }

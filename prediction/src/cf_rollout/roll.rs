@@ -18,6 +18,19 @@ pub(super) struct Car {
     pub(super) desired_m_s: f64,
 }
 
+/// Slower than this [m/s], a vehicle is standing (or creeping) in a queue.
+const QUEUED_M_S: f64 = 1.0;
+
+/// Newell's bound of a follower of the chain behind the vehicle ahead of it:
+/// `cars` jam spacings back, `lag_s` later, and how much closer than that it
+/// already is now (the bound holds relative to the present).
+#[derive(Debug, Clone, Copy, Default)]
+struct Link {
+    cars: f64,
+    lag_s: f64,
+    excess_m: f64,
+}
+
 /// A queue of vehicles the ego cannot see, standing ahead of the front-most
 /// observed vehicle until `release_s`: its tail (a rear bumper) at `tail_m`.
 #[derive(Debug, Clone, Copy)]
@@ -25,10 +38,6 @@ pub(super) struct Queue {
     tail_m: f64,
     release_s: f64,
 }
-
-/// A queue's cars move off this far apart once its line opens [s], until
-/// the lead's own move-offs have shown otherwise ([`CfRollout::startup_s`]).
-pub(super) const STARTUP_PRIOR_S: f64 = 1.5;
 
 /// When a line closed until `until` opens, seen from `t0`: a red with no known
 /// end is taken to stay beyond any horizon.
@@ -68,7 +77,7 @@ impl CfRollout {
             // Moving off at a green: what stood ahead of it is discharging.
             return None;
         }
-        let stop_at = if car.v < 1.0 {
+        let stop_at = if car.v < QUEUED_M_S {
             front
         } else if b > 0.3 {
             front + car.v * car.v / (2.0 * b)
@@ -78,14 +87,20 @@ impl CfRollout {
         if stop_at > line - 8.0 {
             return None;
         }
+        let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
         let release_s = if green {
-            // Green already: the start-up wave has been travelling since it
-            // opened, whether this car stands or still rolls up to the tail.
-            // (A green's plan holds only the *next* red, whose end is no
-            // release time: a car braking into the tail was held all horizon.)
-            t0 + self.startup_s()
+            // Green already: the start-up wave has been travelling since the
+            // line opened, whether this car stands or still rolls up to the
+            // tail; it reaches the tail as it would have from the red. Not
+            // seen open (the red was not seen): it is taken to reach it now.
+            match at_line()
+                .filter_map(|p| self.opened_at(p, t0))
+                .reduce(f64::max)
+            {
+                Some(opened) => (opened + ahead * self.startup_s()).max(t0),
+                None => t0 + self.startup_s(),
+            }
         } else {
-            let ahead = ((line - stop_at) / jam_m).floor().max(1.0);
             let until = at_line()
                 .filter_map(|p| p.closed.map(|(_, until)| until))
                 .fold(t0, f64::max);
@@ -153,7 +168,7 @@ impl CfRollout {
         dt: f64,
     ) -> (Vec<f64>, Vec<f64>) {
         let len = self.cfg.length_m;
-        let (tau, delta) = (idm.headway_s, jam_m);
+        let (headway, delta) = (idm.headway_s, jam_m);
         let observed = |i: usize, ts: f64| {
             let c = chain[i];
             let now = Fix {
@@ -163,10 +178,28 @@ impl CfRollout {
             };
             rear_at(pasts[i], ts.min(t0), now)
         };
-        let excess: Vec<f64> = (0..chain.len())
-            .map(|i| match i {
-                0 => 0.0,
-                _ => (chain[i].rear - (observed(i - 1, t0 - tau) - delta)).max(0.0),
+        // How each follower keeps behind the vehicle ahead of it in the chain.
+        // A moving one trails it by the drivers' headway, a jam spacing back.
+        // A standing one is in a queue: it moves off a start-up lag per car
+        // after it (a queue leaves faster than drivers follow; counting cars
+        // nobody broadcasts standing between, by the jam spacing).
+        let links: Vec<Link> = (0..chain.len())
+            .map(|i| {
+                if i == 0 {
+                    return Link::default();
+                }
+                let (me, ahead) = (chain[i], chain[i - 1]);
+                let (cars, lag_s) = if me.v < QUEUED_M_S {
+                    let cars = ((ahead.rear - me.rear) / delta).round().max(1.0);
+                    (cars, cars * self.startup_s())
+                } else {
+                    (1.0, headway)
+                };
+                Link {
+                    cars,
+                    lag_s,
+                    excess_m: (me.rear - (observed(i - 1, t0 - lag_s) - cars * delta)).max(0.0),
+                }
             })
             .collect();
         let mut cars = chain.to_vec();
@@ -234,7 +267,8 @@ impl CfRollout {
                     ..me
                 };
                 if i > 0 {
-                    let s = (k + 1) as f64 - tau / dt; // the shifted time, in steps
+                    let link = links[i];
+                    let s = (k + 1) as f64 - link.lag_s / dt; // the shifted time, in steps
                     let ahead_then = if s < 0.0 {
                         observed(i - 1, t0 + s * dt)
                     } else {
@@ -243,7 +277,7 @@ impl CfRollout {
                         let r1 = r.get(j + 1).copied().unwrap_or(next[i - 1].rear);
                         r[j] + (s - j as f64) * (r1 - r[j])
                     };
-                    let bound = (ahead_then - delta + excess[i]).max(me.rear);
+                    let bound = (ahead_then - link.cars * delta + link.excess_m).max(me.rear);
                     if next[i].rear > bound {
                         next[i].v = ((bound - me.rear) / dt).min(v.max(me.v));
                         next[i].rear = bound;
