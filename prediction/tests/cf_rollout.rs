@@ -431,11 +431,18 @@ fn a_queue_is_expected_to_leave_when_it_would_have_whether_seen_before_or_after_
     }
     let move_off = |t: i64| {
         let pr = &preds[&t];
-        let k = pr.speed_m_s.iter().position(|&v| v > 0.3).expect("moves off");
+        let k = pr
+            .speed_m_s
+            .iter()
+            .position(|&v| v > 0.3)
+            .expect("moves off");
         pr.t0_s + k as f64 * pr.dt_s
     };
     let (before, after) = (move_off(109), move_off(111));
-    assert!(obs[11].preceding.unwrap().speed_m_s == 0.0, "still standing at 111 s");
+    assert!(
+        obs[11].preceding.unwrap().speed_m_s == 0.0,
+        "still standing at 111 s"
+    );
     assert!(
         (before - after).abs() < 0.3,
         "move-off expected at {before:.1} s (red), {after:.1} s (green)"
