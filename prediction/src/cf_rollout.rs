@@ -23,13 +23,15 @@
 //! the members' lead positions plus a floor for the sensor error, so the MPCs'
 //! β·σ band keeps a σ. Everything is deterministic (no random draws).
 //!
-//! Queues are learnt from the lead's own stops: the lag between a line
-//! opening and the lead moving off, less its reaction time, per car standing
-//! between it and the line (by the jam spacing) is the start-up lag the next
-//! queue is released with (prior: a jam spacing over the congested wave
-//! speed of `config/pw.toml`, 0.75 s per car; SUMO's platoons leave about
-//! 0.4 s apart). The lines' openings are remembered, so a queue seen only
-//! after its green leaves as it would have from the red. The lead's last
+//! Queues are learnt from the move-offs seen (`startup`): the lead's, and
+//! those of connected vehicles, which leave the trip's first queue before the
+//! lead does. The delay between a line opening and a vehicle moving off, against
+//! the cars standing between it and the line (by the jam spacing), gives the
+//! drivers' reaction time and the start-up lag per car the next queue is
+//! released with (priors: 1 s, and a jam spacing over the congested wave speed
+//! of `config/pw.toml`, 0.75 s per car; SUMO's platoons leave about 0.4–0.7 s
+//! apart). The lines' openings are remembered, so a queue seen only after its
+//! green leaves as it would have from the red. The lead's last
 //! launch, acceleration against speed, bounds its next one while nobody ahead
 //! of it is observed: with the traffic ahead unseen, the IDM alone would take
 //! it to its own top speed (`launch`).
@@ -44,13 +46,16 @@
 mod idm;
 mod launch;
 mod roll;
+mod startup;
 mod tracks;
 
 use crate::config::PwConfig;
 use crate::spat::SignalPlan;
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor, VehicleObs};
 pub use idm::Idm;
+use launch::STANDING_M_S;
 use roll::Car;
+use startup::{Discharge, Who};
 use std::collections::BTreeMap;
 use tracks::{accel_between, Fix, Tracks};
 
@@ -71,7 +76,8 @@ pub struct CfRolloutConfig {
     pub sigma_rate_m_s: f64,
     /// Observed samples kept per estimate (the most recent).
     pub window: usize,
-    /// A stopped driver moves off this long after the car ahead did [s].
+    /// A stopped driver moves off this long after its way clears [s] (the
+    /// prior, until move-offs from three places in a queue have been seen).
     pub reaction_s: f64,
 }
 
@@ -173,11 +179,9 @@ pub struct CfRollout {
     tracks: Tracks,
     /// The lead's last launch from a stop, which bounds its next one.
     launches: launch::Launches,
-    /// While the lead stands at a red: when it opens and how many cars (by the
-    /// jam spacing) stand between the lead and the line.
-    waiting_at: Option<(f64, f64)>,
-    /// Start-up lags per queued car seen at the lead's move-offs [s].
-    startups: Samples,
+    /// Start-up lags per queued car seen at move-offs (the lead's, the
+    /// connected vehicles').
+    startup: startup::Startup,
     /// Per signal: the end of its last red as broadcast while it was red
     /// (once it is green, when it opened; a green's own message holds only
     /// the next red).
@@ -202,8 +206,7 @@ impl CfRollout {
             lead_steady_for: 0,
             tracks: Tracks::default(),
             launches: launch::Launches::default(),
-            waiting_at: None,
-            startups: Samples::default(),
+            startup: startup::Startup::default(),
             red_until: BTreeMap::new(),
             traffic: PwConfig::default(),
         }
@@ -229,46 +232,16 @@ impl CfRollout {
         self.jams.estimate(0.5, prior, (len + 0.5, 12.0))
     }
 
-    /// The start-up lag of a queue: each car moves off this long after the one
-    /// ahead of it. The median of the lags seen at the lead's own move-offs,
-    /// else a jam spacing over the congested wave speed of the traffic model
-    /// (`c_m_s` of `config/pw.toml`: the start-up wave travels back through
-    /// the queue at it).
-    pub(super) fn startup_s(&self) -> f64 {
-        self.startups
-            .quantile_of_at_least(0.5, 1)
-            .unwrap_or_else(|| self.jam_spacing_m() / self.traffic.c_m_s)
-    }
-
-    /// While the lead stands before a red, remember when the line opens and how
-    /// many cars stand between; when it moves off, the lag from the opening,
-    /// less its own reaction time, per car ahead is one start-up sample.
-    fn learn_startup(
-        &mut self,
-        t: f64,
-        plans: &[SignalPlan],
-        lead: VehicleObs,
-        moved_off: Option<f64>,
-    ) {
-        if lead.speed_m_s < launch::STANDING_M_S {
-            let front = lead.pos_m + self.cfg.length_m;
-            let red = plans
-                .iter()
-                .filter(|p| p.closed_at(t) && p.pos_m > front - 1.0 && p.pos_m < front + 250.0)
-                .min_by(|a, b| a.pos_m.total_cmp(&b.pos_m));
-            if let Some(p) = red {
-                let ahead = ((p.pos_m - front) / self.jam_spacing_m()).floor();
-                self.waiting_at = p.closed.map(|(_, until)| (until, ahead));
-            }
-        }
-        let Some(t_off) = moved_off else { return };
-        if let Some((opens, ahead)) = self.waiting_at.take() {
-            let lag = t_off - opens - self.cfg.reaction_s;
-            if opens.is_finite() && ahead >= 1.0 && t_off > opens && t_off - opens < 60.0 {
-                self.startups
-                    .push((lag / ahead).clamp(0.2, 3.0), self.cfg.window);
-            }
-        }
+    /// How a queue leaves: fitted to the move-offs seen (`startup`), from the
+    /// prior of a driver's reaction time and a lag per car of a jam spacing
+    /// over the congested wave speed of the traffic model (`c_m_s` of
+    /// `config/pw.toml`: the start-up wave travels back through the queue at
+    /// it).
+    fn discharge(&self) -> Discharge {
+        self.startup.discharge(Discharge {
+            reaction_s: self.cfg.reaction_s,
+            lag_s: self.jam_spacing_m() / self.traffic.c_m_s,
+        })
     }
 
     /// When the line of `plan`, open at `t`, opened: the end of the red seen
@@ -283,6 +256,7 @@ impl CfRollout {
     fn absorb(&mut self, obs: &Observation, plans: &[SignalPlan]) {
         let w = self.cfg.window;
         let t = obs.time_s;
+        let jam_m = self.jam_spacing_m();
         for p in plans {
             if let Some((_, until)) = p.closed.filter(|c| p.closed_at(t) && c.1.is_finite()) {
                 self.red_until.insert(p.id.clone(), until);
@@ -313,7 +287,12 @@ impl CfRollout {
             self.last_lead = Some((t, l.speed_m_s));
             self.last_seen = Some((t, l.pos_m, l.speed_m_s.max(0.0)));
             let moved_off = self.launches.observe(Some((t, l.speed_m_s.max(0.0))));
-            self.learn_startup(t, plans, l, moved_off);
+            let front = l.pos_m + self.cfg.length_m;
+            self.startup
+                .observe(Who::Lead, t, plans, front, l.speed_m_s, jam_m);
+            if let Some(t_off) = moved_off {
+                self.startup.moved_off(Who::Lead, t_off, w);
+            }
         } else {
             self.last_lead = None;
             self.launches.observe(None);
@@ -350,6 +329,31 @@ impl CfRollout {
                 self.jams.push(d, w);
             }
         }
+        // Connected vehicles' move-offs from a red (the lead's own, if it is
+        // connected, counted once, above).
+        let lead_front = obs
+            .preceding
+            .filter(|l| l.pos_m.is_finite())
+            .map(|l| l.pos_m + len);
+        for c in obs
+            .connected
+            .iter()
+            .filter(|c| c.pos_m.is_finite() && c.speed_m_s.is_finite())
+            .filter(|c| lead_front.is_none_or(|f| (c.pos_m - f).abs() > 1.0))
+        {
+            let who = Who::Connected(&c.id);
+            if let Some(p) = self.tracks.get(&c.id).last() {
+                if p.v < STANDING_M_S && c.speed_m_s >= STANDING_M_S {
+                    let f = (STANDING_M_S - p.v) / (c.speed_m_s - p.v).max(1e-9);
+                    let t_off = p.t + (t - p.t) * f;
+                    self.startup.moved_off(who, t_off, w);
+                }
+            }
+            self.startup
+                .observe(who, t, plans, c.pos_m, c.speed_m_s, jam_m);
+        }
+        self.startup
+            .keep_heard(|id| obs.connected.iter().any(|c| c.id == id));
         self.tracks.record(
             t,
             obs.connected

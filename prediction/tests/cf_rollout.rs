@@ -475,3 +475,64 @@ fn a_lead_holding_a_lower_speed_than_it_drove_before_keeps_to_it() {
     let v_end = *pred.unwrap().speed_m_s.last().unwrap();
     assert!((v_end - 18.0).abs() < 0.3, "{v_end}");
 }
+
+#[test]
+fn a_connected_vehicle_leaving_the_first_queue_teaches_its_lag_before_the_lead_moves() {
+    // The lead stands six cars (45 m) before a line red until 20 s, a connected
+    // vehicle three cars before it. The vehicle moves off at 22.2 s (1 s to
+    // react, 0.4 s per car ahead); at 23 s the lead has not moved yet. Having
+    // seen it, the predictor expects the queue ahead of the lead gone by
+    // 20 + 6 x 0.4 s: the lead off a reaction after now (its speed past
+    // 0.3 m/s by 24.5 s); without it (no vehicle connected), the prior's
+    // 0.75 s per car hold it until 24.5 s and it is off about 2 s later.
+    let line = 1000.0;
+    let at = |t: f64, connected: bool| {
+        let cv_v = if t > 22.2 { 2.0 * (t - 22.2) } else { 0.0 };
+        let cv_front = line - 22.5 - 0.1 + 0.5 * cv_v * (t - 22.2).max(0.0);
+        Observation {
+            time_s: t,
+            ego: VehicleObs {
+                pos_m: line - 80.0,
+                speed_m_s: 0.0,
+            },
+            preceding: Some(VehicleObs {
+                pos_m: line - 45.0 - 0.1 - 5.0,
+                speed_m_s: 0.0,
+            }),
+            connected: if connected {
+                vec![ConnectedObs {
+                    id: "cv".into(),
+                    pos_m: cv_front,
+                    speed_m_s: cv_v,
+                }]
+            } else {
+                vec![]
+            },
+            signals: vec![SignalObs {
+                id: "s".into(),
+                pos_m: line,
+                phase: if t < 20.0 { Phase::Red } else { Phase::Green },
+                time_to_change_s: Some(if t < 20.0 { 20.0 - t } else { 40.0 }),
+            }],
+        }
+    };
+    let move_off = |connected: bool| {
+        let mut p = CfRollout::default();
+        let mut pred = None;
+        for k in 0..=8 {
+            pred = Some(p.predict(&at(15.0 + k as f64, connected), 10.0, 0.2));
+        }
+        let pred = pred.unwrap();
+        let k = pred
+            .speed_m_s
+            .iter()
+            .position(|&v| v > 0.3)
+            .expect("moves off within 10 s");
+        pred.t0_s + k as f64 * pred.dt_s
+    };
+    let (seen, prior) = (move_off(true), move_off(false));
+    assert!(
+        seen < 24.5 && prior - seen > 1.5,
+        "expected off at {seen:.1} s having seen the connected vehicle leave, {prior:.1} s without"
+    );
+}

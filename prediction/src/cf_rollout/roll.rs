@@ -97,15 +97,15 @@ impl CfRollout {
                 .filter_map(|p| self.opened_at(p, t0))
                 .reduce(f64::max)
             {
-                Some(opened) => (opened + ahead * self.startup_s()).max(t0),
-                None => t0 + self.startup_s(),
+                Some(opened) => (opened + ahead * self.discharge().lag_s).max(t0),
+                None => t0 + self.discharge().lag_s,
             }
         } else {
             let until = at_line()
                 .filter_map(|p| p.closed.map(|(_, until)| until))
                 .fold(t0, f64::max);
             let opens = opening_time(until, t0);
-            opens + ahead * self.startup_s()
+            opens + ahead * self.discharge().lag_s
         };
         Some(Queue {
             tail_m: stop_at + self.cfg.prior.standstill_gap_m,
@@ -140,7 +140,7 @@ impl CfRollout {
         let n = (arriving / spacing_m).floor();
         (n >= 1.0).then_some(Queue {
             tail_m: line - (n - 1.0) * jam_m - len,
-            release_s: opens + n * self.startup_s(),
+            release_s: opens + n * self.discharge().lag_s,
         })
     }
 
@@ -169,6 +169,7 @@ impl CfRollout {
     ) -> (Vec<f64>, Vec<f64>) {
         let len = self.cfg.length_m;
         let (headway, delta) = (idm.headway_s, jam_m);
+        let discharge = self.discharge();
         let observed = |i: usize, ts: f64| {
             let c = chain[i];
             let now = Fix {
@@ -191,7 +192,7 @@ impl CfRollout {
                 let (me, ahead) = (chain[i], chain[i - 1]);
                 let (cars, lag_s) = if me.v < QUEUED_M_S {
                     let cars = ((ahead.rear - me.rear) / delta).round().max(1.0);
-                    (cars, cars * self.startup_s())
+                    (cars, cars * discharge.lag_s)
                 } else {
                     (1.0, headway)
                 };
@@ -241,7 +242,7 @@ impl CfRollout {
                     clear_since[i].or(Some(t))
                 };
                 let waiting =
-                    me.v < 0.1 && clear_since[i].is_none_or(|c| t - c < self.cfg.reaction_s);
+                    me.v < 0.1 && clear_since[i].is_none_or(|c| t - c < discharge.reaction_s);
                 let driver = Idm {
                     desired_speed_m_s: idm.desired_speed_m_s * me.desired_m_s,
                     ..idm
