@@ -182,6 +182,8 @@ pub struct CfRollout {
     /// Start-up lags per queued car seen at move-offs (the lead's, the
     /// connected vehicles').
     startup: startup::Startup,
+    /// How queues leave, as `startup` says after the last observation.
+    discharge: Discharge,
     /// Per signal: the end of its last red as broadcast while it was red
     /// (once it is green, when it opened; a green's own message holds only
     /// the next red).
@@ -192,7 +194,7 @@ pub struct CfRollout {
 
 impl CfRollout {
     pub fn new(cfg: CfRolloutConfig) -> Self {
-        CfRollout {
+        let mut p = CfRollout {
             cfg,
             speeds: Samples::default(),
             lead_speeds: Samples::default(),
@@ -207,9 +209,15 @@ impl CfRollout {
             tracks: Tracks::default(),
             launches: launch::Launches::default(),
             startup: startup::Startup::default(),
+            discharge: Discharge {
+                reaction_s: 0.0,
+                lag_s: 0.0,
+            },
             red_until: BTreeMap::new(),
             traffic: PwConfig::default(),
-        }
+        };
+        p.discharge = p.learnt_discharge();
+        p
     }
 
     /// The drivers' parameters as estimated from everything observed so far.
@@ -238,6 +246,11 @@ impl CfRollout {
     /// `config/pw.toml`: the start-up wave travels back through the queue at
     /// it).
     fn discharge(&self) -> Discharge {
+        self.discharge
+    }
+
+    /// [`Self::discharge`] from what has been seen so far.
+    fn learnt_discharge(&self) -> Discharge {
         self.startup.discharge(Discharge {
             reaction_s: self.cfg.reaction_s,
             lag_s: self.jam_spacing_m() / self.traffic.c_m_s,
@@ -361,6 +374,7 @@ impl CfRollout {
                 .filter(|c| c.pos_m.is_finite() && c.speed_m_s.is_finite())
                 .map(|c| (c.id.as_str(), c.pos_m - len, c.speed_m_s)),
         );
+        self.discharge = self.learnt_discharge();
     }
 }
 
