@@ -150,8 +150,9 @@ impl CfRollout {
     /// Every vehicle drives the IDM towards what stands on its own road (closed
     /// stop lines, the queue its own braking gives away); a follower then keeps
     /// Newell's bound behind the vehicle ahead, rear_i(s) ≤ rear_{i−1}(s − τ) −
-    /// δ + e_i: τ the drivers' headway, δ the jam spacing `jam_m`, e_i ≥ 0 how much
-    /// closer than the bound it is now (the bound holds relative to the present;
+    /// δ + e_i: τ the drivers' headway, δ the jam spacing `jam_m` (for a
+    /// follower standing in a queue, n cars back, n δ and n start-up lags:
+    /// [`Link`]), e_i ≥ 0 how much closer than the bound it is now (the bound holds relative to the present;
     /// a follower is never pushed back). Before t0, rear_{i−1} is its track.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn roll(
