@@ -53,7 +53,6 @@ use crate::config::PwConfig;
 use crate::spat::SignalPlan;
 use ecoshift_models::prediction::{LeadPrediction, Observation, Predictor, VehicleObs};
 pub use idm::Idm;
-use launch::STANDING_M_S;
 use roll::Car;
 use startup::{Discharge, Who};
 use std::collections::BTreeMap;
@@ -355,12 +354,9 @@ impl CfRollout {
             .filter(|c| lead_front.is_none_or(|f| (c.pos_m - f).abs() > 1.0))
         {
             let who = Who::Connected(&c.id);
-            if let Some(p) = self.tracks.get(&c.id).last() {
-                if p.v < STANDING_M_S && c.speed_m_s >= STANDING_M_S {
-                    let f = (STANDING_M_S - p.v) / (c.speed_m_s - p.v).max(1e-9);
-                    let t_off = p.t + (t - p.t) * f;
-                    self.startup.moved_off(who, t_off, w);
-                }
+            let prev = self.tracks.get(&c.id).last().map(|p| (p.t, p.v));
+            if let Some(t_off) = prev.and_then(|p| launch::move_off_time(p, (t, c.speed_m_s))) {
+                self.startup.moved_off(who, t_off, w);
             }
             self.startup
                 .observe(who, t, plans, c.pos_m, c.speed_m_s, jam_m);

@@ -416,6 +416,16 @@ fn a_queue_is_taken_to_discharge_as_fast_as_the_last_one_the_lead_stood_in() {
     );
 }
 
+/// When the predicted lead first passes 0.3 m/s (it moves off within the horizon).
+fn move_off_s(pred: &LeadPrediction) -> f64 {
+    let k = pred
+        .speed_m_s
+        .iter()
+        .position(|&v| v > 0.3)
+        .expect("moves off within the horizon");
+    pred.t0_s + k as f64 * pred.dt_s
+}
+
 #[test]
 fn a_queue_is_expected_to_leave_when_it_would_have_whether_seen_before_or_after_the_green() {
     // The lead stands six cars back from a line red until 110 s. Asked at
@@ -429,16 +439,7 @@ fn a_queue_is_expected_to_leave_when_it_would_have_whether_seen_before_or_after_
     for o in obs.iter().filter(|o| o.time_s <= 112.0) {
         preds.insert(o.time_s as i64, p.predict(o, 10.0, 0.2));
     }
-    let move_off = |t: i64| {
-        let pr = &preds[&t];
-        let k = pr
-            .speed_m_s
-            .iter()
-            .position(|&v| v > 0.3)
-            .expect("moves off");
-        pr.t0_s + k as f64 * pr.dt_s
-    };
-    let (before, after) = (move_off(109), move_off(111));
+    let (before, after) = (move_off_s(&preds[&109]), move_off_s(&preds[&111]));
     assert!(
         obs[11].preceding.unwrap().speed_m_s == 0.0,
         "still standing at 111 s"
@@ -522,13 +523,7 @@ fn a_connected_vehicle_leaving_the_first_queue_teaches_its_lag_before_the_lead_m
         for k in 0..=8 {
             pred = Some(p.predict(&at(15.0 + k as f64, connected), 10.0, 0.2));
         }
-        let pred = pred.unwrap();
-        let k = pred
-            .speed_m_s
-            .iter()
-            .position(|&v| v > 0.3)
-            .expect("moves off within 10 s");
-        pred.t0_s + k as f64 * pred.dt_s
+        move_off_s(&pred.unwrap())
     };
     let (seen, prior) = (move_off(true), move_off(false));
     assert!(

@@ -22,6 +22,14 @@ const SETTLED_M_S2: f64 = 0.1;
 /// A recording is a launch worth keeping only if it reached this speed [m/s].
 const MIN_TOP_M_S: f64 = 8.0;
 
+/// When a vehicle standing at the (time, speed) sample `prev` had moved off
+/// by `now`: where its speed crossed [`STANDING_M_S`] between the two.
+pub(super) fn move_off_time(prev: (f64, f64), now: (f64, f64)) -> Option<f64> {
+    let ((tp, vp), (t, v)) = (prev, now);
+    (vp < STANDING_M_S && v >= STANDING_M_S)
+        .then(|| tp + (t - tp) * (STANDING_M_S - vp) / (v - vp).max(1e-9))
+}
+
 /// The lead's last complete launch: (time since move-off [s], speed [m/s]).
 #[derive(Debug, Clone, Default)]
 pub(super) struct Launches {
@@ -59,10 +67,9 @@ impl Launches {
             return None;
         };
         let mut moved_off = None;
-        match (&mut self.current, self.prev) {
-            (None, Some((tp, vp))) if vp < STANDING_M_S && v >= STANDING_M_S => {
-                // Moved off between the two samples: where the speed crossed.
-                let t_off = tp + (t - tp) * (STANDING_M_S - vp) / (v - vp).max(1e-9);
+        let off = self.prev.and_then(|prev| move_off_time(prev, (t, v)));
+        match (&mut self.current, off) {
+            (None, Some(t_off)) => {
                 self.current = Some(Recording {
                     t_off,
                     pts: vec![(0.0, STANDING_M_S), (t - t_off, v)],
