@@ -176,3 +176,41 @@ fn infeasible_start_is_a_status() {
 fn start_input<'a>(lead: &'a LeadPrediction, veh: &'a Vehicle) -> PlanInput<'a> {
     ecoshift_testkit::start_input(veh, lead, 10.0, 1.0)
 }
+
+#[test]
+fn with_the_braking_rows_nmpc_cruises_behind_a_steady_lead_without_a_per_second_dither() {
+    // The rows hold over the executed second only. If the plan's spacing
+    // targets ask for less than the rows, or its last seconds may regenerate
+    // kinetic energy for free, every cycle plans to close in after its first
+    // second and the rows brake it back inside it: a 1 s limit cycle of ±0.5
+    // m/s² at 22 m/s (th55-like). Targets no closer than the rows and the
+    // terminal kinetic value remove it.
+    let veh = vehicle("three-speed");
+    let sc = constant_lead(60.0, 22.0, 22.0, 78.0);
+    let mut settings = NmpcSettings::default();
+    settings.mpc.lead_brake_m_s2 = Some(4.5);
+    settings.mpc.terminal_kinetic_value = true;
+    let mut s = Nmpc::new(settings.on_paper_loop().unwrap());
+    let r = closed_loop(&veh, &sc, &mut s, 40.0, 5.0);
+    report("brake-safe cruise", &r);
+    let cruise = || r.steps.iter().filter(|s| s.time_s >= 15.0);
+    let charging = cruise().filter(|s| s.battery_power_w < 0.0).count();
+    let energy_j: f64 = cruise().map(|s| s.energy_j).sum();
+    let mut paper = Nmpc::new(NmpcSettings::default().on_paper_loop().unwrap());
+    let p = closed_loop(&veh, &sc, &mut paper, 40.0, 5.0);
+    let paper_j: f64 = p
+        .steps
+        .iter()
+        .filter(|s| s.time_s >= 15.0)
+        .map(|s| s.energy_j)
+        .sum();
+    eprintln!(
+        "cruise from 15 s: {energy_j:.0} J ({charging} steps charging), paper's MPC {paper_j:.0} J"
+    );
+    assert_eq!(charging, 0, "regenerative braking in steady cruise");
+    assert!(
+        energy_j < 1.02 * paper_j,
+        "{energy_j:.0} J against {paper_j:.0} J"
+    );
+    assert!(r.min_gap_m > 60.0, "min gap {:.1} m", r.min_gap_m);
+}

@@ -30,6 +30,16 @@
 //! step's min-spacing slack, so a gap already too short (a cut-in) is recovered by
 //! braking rather than made infeasible. Off unless `lead_brake_m_s2` is set.
 //!
+//! The rows hold over the executed period only, so the rest of the plan must
+//! not be drawn closer than they allow: with them, d_max and the terminal target
+//! are at least [`steady_gap_m`] behind the lead (the gap the rows ask of an ego
+//! cruising at the lead's speed). Measured on th55-like at 22.8 m/s, without
+//! that every cycle planned to close the 69 m gap after its first second (toward
+//! d_max = 40 m and a plan that regenerates its speed in its last seconds), and
+//! the rows braked it back inside the second: a 1 s cycle of −0.7 / +0.5 m/s²
+//! that cost 12 % energy. The regeneration at the plan's end is the other half
+//! ([`super::MpcSettings::terminal_kinetic_value`]).
+//!
 //! Which stop: by default (b_e, j) are the service limits the plan is held to.
 //! With `brake_safe_stop = "friction"` they are the friction brakes' and the
 //! emergency jerk ([`crate::emergency::friction_limits`]): the rows then keep a
@@ -76,6 +86,19 @@ pub struct BrakingInput<'a> {
 fn ramp_cubic(a: f64, b: f64, j: f64) -> f64 {
     let t = (a + b) / j;
     (2.0 * a - b) * t * t / 6.0
+}
+
+/// The gap the rows ask of an ego at the lead's speed v, not accelerating, their
+/// box shrunk to that point: d_min + v T + D̄(v, 0) − v² / (2 b_l). T is the
+/// executed period (the ego covers v T before the last row while the lead may
+/// already be braking); D̄ = v² / 2b_e + v b_e / j is the rows' bound on the stop
+/// distance at a = 0. At 22.8 m/s and b_l = 4.5 m/s² it is 79 m.
+pub fn steady_gap_m(b: &BrakingInput<'_>, v_m_s: f64) -> f64 {
+    let v = v_m_s.max(0.0);
+    let (be, j) = (b.stop_brake_m_s2, -b.stop_jerk_m_s3);
+    let stop = v * v / (2.0 * be) + v * be / j + ramp_cubic(0.0, be, j).max(0.0);
+    let period_s = b.period_steps as f64 * b.dt_s;
+    b.d_min_m + v * period_s + stop - v * v / (2.0 * b.lead_brake_m_s2)
 }
 
 /// The rows for k = 1..=min(K, N).
@@ -144,6 +167,24 @@ mod tests {
             v = vn;
         }
         d
+    }
+
+    #[test]
+    fn at_the_steady_gap_a_cruising_ego_meets_the_period_s_last_row_exactly() {
+        // A point box (speed v, a = 0): the ego cruising at the lead's speed
+        // covers v · period before the last row, so the steady gap includes it.
+        for (v, b_l) in [(22.8, 4.5), (12.0, 3.0), (0.0, 4.5)] {
+            let (lb, ub) = (vec![v; 51], vec![v; 51]);
+            let mut b = input(&lb, &ub);
+            b.jerk_m_s3 = (-1e-12, 1e-12);
+            b.lead_brake_m_s2 = b_l;
+            b.lead_speed_m_s = v;
+            b.lead_pos_m = steady_gap_m(&b, v);
+            let last = *rows(&b).last().unwrap();
+            let d = v * 1.0;
+            let slack = last.hi - (d + last.v_coef * v);
+            assert!(slack.abs() < 1e-9, "v {v}: row slack {slack}");
+        }
     }
 
     #[test]

@@ -96,4 +96,34 @@ pub struct CycleData {
     /// The braking-safe rows ([`super::braking`]); empty unless set.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub braking: Vec<super::braking::BrakingRow>,
+    /// Per step k = 0..=N, the least d_max the braking-safe rows allow
+    /// ([`super::braking::steady_gap_m`]); empty without them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub d_max_floor_m: Vec<f64>,
+    /// The cost's credit per m/s of terminal speed v_N
+    /// ([`super::MpcSettings::terminal_kinetic_value`]); 0 without it.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub terminal_speed_credit: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+impl CycleData {
+    /// The max-spacing limit at step k: the settings' d_max (+ headway), never
+    /// below what the braking-safe rows ask at the lead's speed.
+    pub fn d_max_m(&self, s: &super::MpcSettings, k: usize) -> f64 {
+        d_max_m(
+            s,
+            self.lead_speed_m_s[k],
+            self.d_max_floor_m.get(k).copied(),
+        )
+    }
+}
+
+/// The max-spacing limit behind a lead at `lead_speed_m_s`, raised to `floor_m`.
+pub fn d_max_m(s: &super::MpcSettings, lead_speed_m_s: f64, floor_m: Option<f64>) -> f64 {
+    let paper = s.d_max_m + s.d_max_headway_s * lead_speed_m_s;
+    paper.max(floor_m.unwrap_or(0.0))
 }

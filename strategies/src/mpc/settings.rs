@@ -202,6 +202,12 @@ pub struct MpcSettings {
     /// Optional terminal speed weight (v_N − v_lead,N)² [s²/m²]; 0 = paper
     /// (without it a plan brakes hard in its last seconds; only the first second is applied).
     pub w_terminal_speed: f64,
+    /// Price the plan's terminal speed at what its kinetic energy would give
+    /// back by regenerative braking (w1 · η · m · v₀ per m/s, linear in v_N):
+    /// without it the plan's last seconds regenerate kinetic energy the
+    /// objective counts as free (our choice; false = paper).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub terminal_kinetic_value: bool,
     /// Confidence factor on the prediction's σ (our choice: 1, ~84 % one-sided).
     pub beta: f64,
     /// Minimum spacing [m]; none (default) = the loop's (paper: 5). May only be larger.
@@ -269,6 +275,7 @@ impl Default for MpcSettings {
             w_max: 1.0,
             w_min: 10.0,
             w_terminal_speed: 0.0,
+            terminal_kinetic_value: false,
             beta: 1.0,
             d_min_m: None,
             d_max_m: 40.0,
@@ -373,7 +380,7 @@ macro_rules! setters {
 }
 setters!(overrides: horizon_s, dt_s, d_min_m, h_min_s;
     values: w0: f64, w1: f64, w2: f64, w_max: f64, w_min: f64,
-    w_terminal_speed: f64, beta: f64, d_max_m: f64, d_max_headway_s: f64,
+    w_terminal_speed: f64, terminal_kinetic_value: bool, beta: f64, d_max_m: f64, d_max_headway_s: f64,
     n_breakpoints: usize, slack_cap_m: Option<f64>, lead_brake_m_s2: Option<f64>,
     brake_safe_stop: BrakeSafeStop,
     formulation: Formulation,

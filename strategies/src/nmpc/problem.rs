@@ -182,12 +182,8 @@ impl NmpcNlp {
             }
         }
         for k in 1..=n {
-            let (lp, ls, sg) = (
-                data.lead_pos_m[k],
-                data.lead_speed_m_s[k],
-                data.lead_sigma_m[k],
-            );
-            let dmax = s.d_max_m + s.d_max_headway_s * ls;
+            let (lp, sg) = (data.lead_pos_m[k], data.lead_sigma_m[k]);
+            let dmax = data.d_max_m(&s, k);
             let bs = s.beta * sg;
             let c = vec![(p.d(k), 1.0), (p.smax(k), 1.0)];
             row(&mut p, (3, k), c, lp + bs - dmax, INF);
@@ -242,6 +238,8 @@ impl NmpcNlp {
             p.q.push((p.smax(k), p.smax(k), 2.0 * s.w_max));
             p.q.push((p.smin(k), p.smin(k), 2.0 * s.w_min));
         }
+        let vn = p.v(n);
+        p.c[vn] -= data.terminal_speed_credit;
         if s.w_terminal_speed > 0.0 {
             let (vn, ls) = (p.v(n), data.lead_speed_m_s[n]);
             p.q.push((vn, vn, 2.0 * s.w_terminal_speed));

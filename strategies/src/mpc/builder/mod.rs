@@ -141,14 +141,15 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
         ls.push(v.max(0.0));
         lsig.push(sg.max(0.0));
     }
-    let d_z = lp[n] - 2.0 * spacing.h_min_s * ls[n];
+    let mut d_z = lp[n] - 2.0 * spacing.h_min_s * ls[n];
+    let mut dmax_floor = vec![];
     let braking = match s.lead_brake_m_s2 {
         Some(b_l) => {
             let (stop_accel, stop_jerk) = match s.brake_safe_stop {
                 BrakeSafeStop::Service => (lim.a_min, lim.j_min),
                 BrakeSafeStop::Friction => crate::emergency::friction_limits(veh),
             };
-            braking::rows(&braking::BrakingInput {
+            let bi = braking::BrakingInput {
                 lead_brake_m_s2: b_l,
                 stop_brake_m_s2: -stop_accel,
                 stop_jerk_m_s3: stop_jerk,
@@ -162,11 +163,23 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
                 lead_speed_m_s: ls[0],
                 v_lb: &r.v_lb,
                 v_ub: &r.v_ub,
-            })
+            };
+            dmax_floor = (0..=n)
+                .map(|k| braking::steady_gap_m(&bi, ls[k]) + s.beta * lsig[k])
+                .collect();
+            d_z = d_z.min(lp[n] - dmax_floor[n]);
+            braking::rows(&bi)
         }
         None => vec![],
     };
 
+    // The kinetic energy the plan ends with, at what regeneration returns of it
+    // (linearised at v₀), so braking in the last seconds is not free energy.
+    let terminal_speed_credit = if s.terminal_kinetic_value {
+        s.w1 * veh.efficiency() * veh.mass() * v0
+    } else {
+        0.0
+    };
     let mut cx = Ctx {
         p: Problem::new(&format!("ecoshift-mpc t={:.1}", ego.time_s)),
     };
@@ -237,7 +250,13 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
         step_rows(&mut cx, &mut lay, veh, s, k, &r, &bp, dv, &ratios, c);
     }
 
-    spacing::rows(&mut cx, &mut lay, s, &lp, &ls, &lsig, d_z, &braking);
+    let targets = spacing::Targets {
+        d_z,
+        braking: &braking,
+        d_max_floor: &dmax_floor,
+        terminal_speed_credit,
+    };
+    spacing::rows(&mut cx, &mut lay, s, (&lp, &ls, &lsig), &targets);
     cx.p.clean_tiny(1e-12, 1e-12);
     cx.p.validate()
         .map_err(|e| Error::BadInput(e.to_string()))?;
@@ -262,6 +281,8 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
             p_batt_max_w: p_max,
             breakpoints_m_s: bp,
             braking,
+            d_max_floor_m: dmax_floor,
+            terminal_speed_credit,
         },
     })
 }

@@ -8,25 +8,34 @@
 
 use super::{Ctx, INF, KW};
 use crate::mpc::braking::BrakingRow;
-use crate::mpc::layout::Layout;
+use crate::mpc::layout::{d_max_m, Layout};
 use crate::mpc::settings::MpcOn;
 
+/// What the cycle adds to the settings' spacing and cost.
+#[derive(Default)]
+pub(super) struct Targets<'a> {
+    /// The terminal position target.
+    pub d_z: f64,
+    pub braking: &'a [BrakingRow],
+    /// Per step, the least d_max ([`crate::mpc::CycleData::d_max_floor_m`]).
+    pub d_max_floor: &'a [f64],
+    /// The cost's credit per m/s of v_N.
+    pub terminal_speed_credit: f64,
+}
+
 /// `lp`, `ls`, `lsig`: the lead's relative position, speed and σ on the grid
-/// k = 0..=N; `d_z` the terminal target.
-#[allow(clippy::too_many_arguments)]
+/// k = 0..=N.
 pub(super) fn rows(
     cx: &mut Ctx,
     lay: &mut Layout,
     s: MpcOn<'_>,
-    lp: &[f64],
-    ls: &[f64],
-    lsig: &[f64],
-    d_z: f64,
-    braking: &[BrakingRow],
+    (lp, ls, lsig): (&[f64], &[f64], &[f64]),
+    t: &Targets<'_>,
 ) {
+    let d_z = t.d_z;
     let (n, dt, spacing) = (lay.n, s.grid().dt_s(), s.grid().spacing);
     for k in 1..=n {
-        let dmax = s.d_max_m + s.d_max_headway_s * ls[k];
+        let dmax = d_max_m(&s, ls[k], t.d_max_floor.get(k).copied());
         let smax = cx.var(format!("smax_{k}"), 0.0, INF);
         let smin = cx.var(format!("smin_{k}"), 0.0, s.slack_cap_m.unwrap_or(INF));
         lay.smax.push(smax);
@@ -47,7 +56,7 @@ pub(super) fn rows(
         cx.p.add_quad(smax, smax, s.w_max);
         cx.p.add_quad(smin, smin, s.w_min);
     }
-    for b in braking {
+    for b in t.braking {
         cx.p.add_row(
             format!("brake_safe_{}", b.k),
             vec![
@@ -68,6 +77,7 @@ pub(super) fn rows(
         cx.p.c[lay.pb[k]] += s.w1 * dt * KW;
         cx.p.add_quad(lay.a[k], lay.a[k], s.w2 * dt);
     }
+    cx.p.c[lay.v[n]] -= t.terminal_speed_credit;
     if s.w_terminal_speed > 0.0 {
         let vn = lay.v[n];
         cx.p.add_quad(vn, vn, s.w_terminal_speed);
@@ -106,7 +116,11 @@ mod tests {
             .collect();
         let s = crate::settings::paper_defaults::<crate::mpc::MpcSettings>();
         let (lp, ls, lsig) = ([30.0, 32.0, 34.0], [10.0; 3], [0.0, 1.0, 2.0]);
-        rows(&mut cx, &mut lay, s.as_ref(), &lp, &ls, &lsig, 4.0, &[]);
+        let t = Targets {
+            d_z: 4.0,
+            ..Default::default()
+        };
+        rows(&mut cx, &mut lay, s.as_ref(), (&lp, &ls, &lsig), &t);
         assert_eq!((lay.smax.len(), lay.smin.len(), cx.p.rows.len()), (2, 2, 4));
         // d_2 + 1.5 v_2 − s_min ≤ 34 − 2 − 5.
         let r = row(&cx.p, "gap_min_2");
