@@ -243,7 +243,7 @@ impl NmpcNlp {
         if s.w_terminal_speed > 0.0 {
             let (vn, ls) = (p.v(n), data.lead_speed_m_s[n]);
             p.q.push((vn, vn, 2.0 * s.w_terminal_speed));
-            p.c[vn] = -2.0 * s.w_terminal_speed * ls;
+            p.c[vn] += -2.0 * s.w_terminal_speed * ls;
             p.c0 += s.w_terminal_speed * ls * ls;
         }
         p
