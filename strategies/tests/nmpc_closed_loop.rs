@@ -177,6 +177,15 @@ fn start_input<'a>(lead: &'a LeadPrediction, veh: &'a Vehicle) -> PlanInput<'a> 
     ecoshift_testkit::start_input(veh, lead, 10.0, 1.0)
 }
 
+/// The battery energy of the steps from `from_s` on [J].
+fn energy_from_j(r: &ecoshift_strategies::mpc::testbed::LoopResult, from_s: f64) -> f64 {
+    r.steps
+        .iter()
+        .filter(|s| s.time_s >= from_s)
+        .map(|s| s.energy_j)
+        .sum()
+}
+
 #[test]
 fn with_the_braking_rows_nmpc_cruises_behind_a_steady_lead_without_a_per_second_dither() {
     // The rows hold over the executed second only. If the plan's spacing
@@ -194,17 +203,14 @@ fn with_the_braking_rows_nmpc_cruises_behind_a_steady_lead_without_a_per_second_
     let mut s = Nmpc::new(settings.on_paper_loop().unwrap());
     let r = closed_loop(&veh, &sc, &mut s, 40.0, 5.0);
     report("brake-safe cruise", &r);
-    let cruise = || r.steps.iter().filter(|s| s.time_s >= 15.0);
-    let charging = cruise().filter(|s| s.battery_power_w < 0.0).count();
-    let energy_j: f64 = cruise().map(|s| s.energy_j).sum();
-    let mut paper = Nmpc::new(NmpcSettings::default().on_paper_loop().unwrap());
-    let p = closed_loop(&veh, &sc, &mut paper, 40.0, 5.0);
-    let paper_j: f64 = p
+    let charging = r
         .steps
         .iter()
-        .filter(|s| s.time_s >= 15.0)
-        .map(|s| s.energy_j)
-        .sum();
+        .filter(|s| s.time_s >= 15.0 && s.battery_power_w < 0.0)
+        .count();
+    let energy_j = energy_from_j(&r, 15.0);
+    let mut paper = Nmpc::new(NmpcSettings::default().on_paper_loop().unwrap());
+    let paper_j = energy_from_j(&closed_loop(&veh, &sc, &mut paper, 40.0, 5.0), 15.0);
     eprintln!(
         "cruise from 15 s: {energy_j:.0} J ({charging} steps charging), paper's MPC {paper_j:.0} J"
     );

@@ -96,7 +96,8 @@ fn ramp_cubic(a: f64, b: f64, j: f64) -> f64 {
 pub fn steady_gap_m(b: &BrakingInput<'_>, v_m_s: f64) -> f64 {
     let v = v_m_s.max(0.0);
     let (be, j) = (b.stop_brake_m_s2, -b.stop_jerk_m_s3);
-    let stop = v * v / (2.0 * be) + v * be / j + ramp_cubic(0.0, be, j).max(0.0);
+    // The rows' cubic in a is clamped at 0, its value at a = 0.
+    let stop = v * v / (2.0 * be) + v * be / j;
     let period_s = b.period_steps as f64 * b.dt_s;
     b.d_min_m + v * period_s + stop - v * v / (2.0 * b.lead_brake_m_s2)
 }

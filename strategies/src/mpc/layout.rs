@@ -114,16 +114,7 @@ impl CycleData {
     /// The max-spacing limit at step k: the settings' d_max (+ headway), never
     /// below what the braking-safe rows ask at the lead's speed.
     pub fn d_max_m(&self, s: &super::MpcSettings, k: usize) -> f64 {
-        d_max_m(
-            s,
-            self.lead_speed_m_s[k],
-            self.d_max_floor_m.get(k).copied(),
-        )
+        let paper = s.d_max_m + s.d_max_headway_s * self.lead_speed_m_s[k];
+        paper.max(self.d_max_floor_m.get(k).copied().unwrap_or(0.0))
     }
-}
-
-/// The max-spacing limit behind a lead at `lead_speed_m_s`, raised to `floor_m`.
-pub fn d_max_m(s: &super::MpcSettings, lead_speed_m_s: f64, floor_m: Option<f64>) -> f64 {
-    let paper = s.d_max_m + s.d_max_headway_s * lead_speed_m_s;
-    paper.max(floor_m.unwrap_or(0.0))
 }

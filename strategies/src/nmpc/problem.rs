@@ -241,7 +241,7 @@ impl NmpcNlp {
         let vn = p.v(n);
         p.c[vn] -= data.terminal_speed_credit;
         if s.w_terminal_speed > 0.0 {
-            let (vn, ls) = (p.v(n), data.lead_speed_m_s[n]);
+            let ls = data.lead_speed_m_s[n];
             p.q.push((vn, vn, 2.0 * s.w_terminal_speed));
             p.c[vn] += -2.0 * s.w_terminal_speed * ls;
             p.c0 += s.w_terminal_speed * ls * ls;

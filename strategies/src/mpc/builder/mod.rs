@@ -250,40 +250,35 @@ pub fn build(input: &PlanInput<'_>, s: MpcOn<'_>) -> Result<MpcProblem, Error> {
         step_rows(&mut cx, &mut lay, veh, s, k, &r, &bp, dv, &ratios, c);
     }
 
-    let targets = spacing::Targets {
-        d_z,
-        braking: &braking,
-        d_max_floor: &dmax_floor,
+    let data = CycleData {
+        t0_s: ego.time_s,
+        ego_pos_m: ego.pos_m,
+        v0_m_s: v0,
+        a_prev_m_s2: r.a_prev,
+        a_prev_relaxed: r.a_prev_relaxed,
+        soc: ego.soc,
+        gear: ego.gear.min(ng - 1),
+        lead_pos_m: lp,
+        lead_speed_m_s: ls,
+        lead_sigma_m: lsig,
+        d_z_m: d_z,
+        v_lb: r.v_lb.clone(),
+        v_ub: r.v_ub.clone(),
+        p_batt_min_w: p_min,
+        p_batt_max_w: p_max,
+        breakpoints_m_s: bp,
+        braking,
+        d_max_floor_m: dmax_floor,
         terminal_speed_credit,
     };
-    spacing::rows(&mut cx, &mut lay, s, (&lp, &ls, &lsig), &targets);
+    spacing::rows(&mut cx, &mut lay, s, &data);
     cx.p.clean_tiny(1e-12, 1e-12);
     cx.p.validate()
         .map_err(|e| Error::BadInput(e.to_string()))?;
     Ok(MpcProblem {
         problem: cx.p,
         layout: lay,
-        data: CycleData {
-            t0_s: ego.time_s,
-            ego_pos_m: ego.pos_m,
-            v0_m_s: v0,
-            a_prev_m_s2: r.a_prev,
-            a_prev_relaxed: r.a_prev_relaxed,
-            soc: ego.soc,
-            gear: ego.gear.min(ng - 1),
-            lead_pos_m: lp,
-            lead_speed_m_s: ls,
-            lead_sigma_m: lsig,
-            d_z_m: d_z,
-            v_lb: r.v_lb.clone(),
-            v_ub: r.v_ub.clone(),
-            p_batt_min_w: p_min,
-            p_batt_max_w: p_max,
-            breakpoints_m_s: bp,
-            braking,
-            d_max_floor_m: dmax_floor,
-            terminal_speed_credit,
-        },
+        data,
     })
 }
 

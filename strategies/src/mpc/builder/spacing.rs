@@ -7,35 +7,18 @@
 //! set, share the step's s_min.
 
 use super::{Ctx, INF, KW};
-use crate::mpc::braking::BrakingRow;
-use crate::mpc::layout::{d_max_m, Layout};
+use crate::mpc::layout::{CycleData, Layout};
 use crate::mpc::settings::MpcOn;
 
-/// What the cycle adds to the settings' spacing and cost.
-#[derive(Default)]
-pub(super) struct Targets<'a> {
-    /// The terminal position target.
-    pub d_z: f64,
-    pub braking: &'a [BrakingRow],
-    /// Per step, the least d_max ([`crate::mpc::CycleData::d_max_floor_m`]).
-    pub d_max_floor: &'a [f64],
-    /// The cost's credit per m/s of v_N.
-    pub terminal_speed_credit: f64,
-}
-
-/// `lp`, `ls`, `lsig`: the lead's relative position, speed and σ on the grid
-/// k = 0..=N.
-pub(super) fn rows(
-    cx: &mut Ctx,
-    lay: &mut Layout,
-    s: MpcOn<'_>,
-    (lp, ls, lsig): (&[f64], &[f64], &[f64]),
-    t: &Targets<'_>,
-) {
-    let d_z = t.d_z;
+/// The rows and cost on the cycle's lead (`data`: its relative position, speed
+/// and σ on the grid k = 0..=N, the terminal target, the braking-safe rows and
+/// d_max floors, the terminal speed credit).
+pub(super) fn rows(cx: &mut Ctx, lay: &mut Layout, s: MpcOn<'_>, data: &CycleData) {
+    let (lp, ls, lsig) = (&data.lead_pos_m, &data.lead_speed_m_s, &data.lead_sigma_m);
+    let d_z = data.d_z_m;
     let (n, dt, spacing) = (lay.n, s.grid().dt_s(), s.grid().spacing);
     for k in 1..=n {
-        let dmax = d_max_m(&s, ls[k], t.d_max_floor.get(k).copied());
+        let dmax = data.d_max_m(&s, k);
         let smax = cx.var(format!("smax_{k}"), 0.0, INF);
         let smin = cx.var(format!("smin_{k}"), 0.0, s.slack_cap_m.unwrap_or(INF));
         lay.smax.push(smax);
@@ -56,7 +39,7 @@ pub(super) fn rows(
         cx.p.add_quad(smax, smax, s.w_max);
         cx.p.add_quad(smin, smin, s.w_min);
     }
-    for b in t.braking {
+    for b in &data.braking {
         cx.p.add_row(
             format!("brake_safe_{}", b.k),
             vec![
@@ -77,7 +60,7 @@ pub(super) fn rows(
         cx.p.c[lay.pb[k]] += s.w1 * dt * KW;
         cx.p.add_quad(lay.a[k], lay.a[k], s.w2 * dt);
     }
-    cx.p.c[lay.v[n]] -= t.terminal_speed_credit;
+    cx.p.c[lay.v[n]] -= data.terminal_speed_credit;
     if s.w_terminal_speed > 0.0 {
         let vn = lay.v[n];
         cx.p.add_quad(vn, vn, s.w_terminal_speed);
@@ -115,12 +98,14 @@ mod tests {
             .map(|k| cx.var(format!("Pb_{k}"), -INF, INF))
             .collect();
         let s = crate::settings::paper_defaults::<crate::mpc::MpcSettings>();
-        let (lp, ls, lsig) = ([30.0, 32.0, 34.0], [10.0; 3], [0.0, 1.0, 2.0]);
-        let t = Targets {
-            d_z: 4.0,
+        let data = CycleData {
+            lead_pos_m: vec![30.0, 32.0, 34.0],
+            lead_speed_m_s: vec![10.0; 3],
+            lead_sigma_m: vec![0.0, 1.0, 2.0],
+            d_z_m: 4.0,
             ..Default::default()
         };
-        rows(&mut cx, &mut lay, s.as_ref(), (&lp, &ls, &lsig), &t);
+        rows(&mut cx, &mut lay, s.as_ref(), &data);
         assert_eq!((lay.smax.len(), lay.smin.len(), cx.p.rows.len()), (2, 2, 4));
         // d_2 + 1.5 v_2 − s_min ≤ 34 − 2 − 5.
         let r = row(&cx.p, "gap_min_2");
